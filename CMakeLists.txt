@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(railquake VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RAILQUAKE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RAILQUAKE_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(RAILQUAKE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(RAILQUAKE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(GTest REQUIRED)
+
+# every source below core/, solvers/, studies/ and verification/ goes into one library;
+# studies/cli/main.cpp is the executable.
+file(GLOB_RECURSE RAILQUAKE_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/core/*.cpp
+  ${PROJECT_SOURCE_DIR}/solvers/*.cpp
+  ${PROJECT_SOURCE_DIR}/studies/*.cpp
+  ${PROJECT_SOURCE_DIR}/verification/*.cpp)
+list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/studies/cli/main\\.cpp$")
+
+add_library(railquake_lib STATIC ${RAILQUAKE_SOURCES})
+target_include_directories(railquake_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(railquake_lib PUBLIC
+  RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RAILQUAKE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(railquake_lib PUBLIC
+  Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11
+  SUNDIALS::cvode_shared SUNDIALS::ida_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
+  SUNDIALS::sunnonlinsolnewton_shared)
+
+add_executable(railquake studies/cli/main.cpp)
+target_link_libraries(railquake PRIVATE railquake_lib)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,51 @@
+// core/force_terms.h: the simplest force terms: constant loads and a unilateral gap
+// spring (the contact element of seed §6.1, Fig. 6).
+#pragma once
+
+#include "core/second_order_system.h"
+
+namespace rq {
+
+// f += load (n), independent of t, q, v. gravity on a unit mass is load = {g}.
+class ConstantForce final : public ForceTerm {
+ public:
+  explicit ConstantForce(Vector load) : load_(std::move(load)) {}
+  std::string Name() const override { return "constant"; }
+  void AddForce(double, const Vector&, const Vector&, Vector& f) const override { f += load_; }
+  bool HasJacobian() const override { return true; }
+
+ private:
+  Vector load_;
+};
+
+// a spring of stiffness k on dof i that acts only when q_i exceeds the gap:
+//   f_i += -k (q_i - gap)   if q_i > gap,   0 otherwise.
+// switching function s = q_i - gap.
+class GapSpring final : public ForceTerm {
+ public:
+  GapSpring(int dof, double stiffness_N_per_m, double gap_m)
+      : dof_(dof), k_(stiffness_N_per_m), gap_(gap_m) {}
+  std::string Name() const override { return "gap_spring"; }
+  void AddForce(double, const Vector& q, const Vector&, Vector& f) const override {
+    const double pen = q[dof_] - gap_;
+    if (pen > 0.0) f[dof_] -= k_ * pen;
+  }
+  bool HasJacobian() const override { return true; }
+  void AddJacobian(double, const Vector& q, const Vector&, Triplets& dfdq,
+                   Triplets&) const override {
+    if (q[dof_] - gap_ > 0.0) dfdq.emplace_back(dof_, dof_, -k_);
+  }
+  int NumSwitches() const override { return 1; }
+  void Switches(double, const Vector& q, const Vector&, double* s) const override {
+    s[0] = q[dof_] - gap_;
+  }
+  int dof() const { return dof_; }
+  double stiffness() const { return k_; }
+  double gap() const { return gap_; }
+
+ private:
+  int dof_;
+  double k_, gap_;
+};
+
+}  // namespace rq

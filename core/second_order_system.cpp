@@ -1,0 +1,129 @@
+#include "core/second_order_system.h"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+#include <stdexcept>
+
+#include "core/verify.h"
+
+namespace rq {
+
+SecondOrderSystem::SecondOrderSystem(SparseMatrix mass, SparseMatrix damping,
+                                     SparseMatrix stiffness)
+    : n_(static_cast<int>(mass.rows())),
+      m_(std::move(mass)),
+      c_(std::move(damping)),
+      k_(std::move(stiffness)) {
+  m_.makeCompressed();
+  c_.makeCompressed();
+  k_.makeCompressed();
+  Check();
+}
+
+SecondOrderSystem SecondOrderSystem::Modal(const Vector& omega_squared,
+                                           const SparseMatrix& c_tilde) {
+  const int n = static_cast<int>(omega_squared.size());
+  RQ_VERIFY(c_tilde.rows() == n && c_tilde.cols() == n,
+            "modal damping must be " << n << " x " << n << ", got " << c_tilde.rows()
+                                     << " x " << c_tilde.cols());
+  for (int i = 0; i < n; ++i)
+    RQ_VERIFY(omega_squared[i] >= 0.0,
+              "omega^2 of mode " << i << " must be >= 0, got " << omega_squared[i]);
+  SecondOrderSystem s;
+  s.n_ = n;
+  s.m_.resize(n, n);
+  s.m_.setIdentity();
+  s.k_.resize(n, n);
+  Triplets kt;
+  for (int i = 0; i < n; ++i) kt.emplace_back(i, i, omega_squared[i]);
+  s.k_.setFromTriplets(kt.begin(), kt.end());
+  s.c_ = c_tilde;
+  s.c_.makeCompressed();
+  s.modal_ = true;
+  s.omega2_ = omega_squared;
+  s.Check();
+  return s;
+}
+
+SecondOrderSystem SecondOrderSystem::ModalDiagonal(const Vector& omega, const Vector& zeta) {
+  const int n = static_cast<int>(omega.size());
+  RQ_VERIFY(zeta.size() == n, "zeta must have " << n << " entries, got " << zeta.size());
+  SparseMatrix c(n, n);
+  Triplets ct;
+  for (int i = 0; i < n; ++i) ct.emplace_back(i, i, 2.0 * zeta[i] * omega[i]);
+  c.setFromTriplets(ct.begin(), ct.end());
+  return Modal(omega.cwiseAbs2(), c);
+}
+
+void SecondOrderSystem::Check() const {
+  RQ_VERIFY(n_ > 0, "a system needs at least one degree of freedom");
+  RQ_VERIFY(m_.rows() == n_ && m_.cols() == n_, "M must be " << n_ << " x " << n_);
+  RQ_VERIFY(c_.rows() == n_ && c_.cols() == n_,
+            "C must be " << n_ << " x " << n_ << ", got " << c_.rows() << " x " << c_.cols());
+  RQ_VERIFY(k_.rows() == n_ && k_.cols() == n_,
+            "K must be " << n_ << " x " << n_ << ", got " << k_.rows() << " x " << k_.cols());
+}
+
+void SecondOrderSystem::AddForceTerm(std::shared_ptr<const ForceTerm> term) {
+  RQ_VERIFY(term != nullptr, "null force term");
+  n_switches_ += term->NumSwitches();
+  terms_.push_back(std::move(term));
+}
+
+void SecondOrderSystem::Force(double t, const Vector& q, const Vector& v, Vector& f) const {
+  f.setZero(n_);
+  for (const auto& term : terms_) term->AddForce(t, q, v, f);
+}
+
+bool SecondOrderSystem::HasForceJacobian() const {
+  for (const auto& term : terms_)
+    if (!term->HasJacobian()) return false;
+  return true;
+}
+
+void SecondOrderSystem::ForceJacobian(double t, const Vector& q, const Vector& v,
+                                      SparseMatrix& dfdq, SparseMatrix& dfdv) const {
+  Triplets tq, tv;
+  for (const auto& term : terms_) term->AddJacobian(t, q, v, tq, tv);
+  dfdq.resize(n_, n_);
+  dfdv.resize(n_, n_);
+  dfdq.setFromTriplets(tq.begin(), tq.end());
+  dfdv.setFromTriplets(tv.begin(), tv.end());
+}
+
+void SecondOrderSystem::Switches(double t, const Vector& q, const Vector& v, Vector& s) const {
+  s.resize(n_switches_);
+  int k = 0;
+  for (const auto& term : terms_) {
+    term->Switches(t, q, v, s.data() + k);
+    k += term->NumSwitches();
+  }
+}
+
+Vector SecondOrderSystem::Acceleration(double t, const Vector& q, const Vector& v) const {
+  Vector f;
+  Force(t, q, v, f);
+  Vector rhs = f - c_ * v - k_ * q;
+  if (modal_) return rhs;
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(m_);
+  if (ldlt.info() == Eigen::Success) {
+    Vector a = ldlt.solve(rhs);
+    if (ldlt.info() == Eigen::Success) return a;
+  }
+  Eigen::SparseLU<SparseMatrix> lu(m_);
+  RQ_VERIFY(lu.info() == Eigen::Success, "mass matrix is singular: cannot compute q''");
+  return lu.solve(rhs);
+}
+
+State MakeState(int n_dof, double t0, double h) {
+  State s;
+  s.t0 = t0;
+  s.h = h;
+  s.n = 0;
+  s.q = Vector::Zero(n_dof);
+  s.v = Vector::Zero(n_dof);
+  s.a = Vector::Zero(n_dof);
+  return s;
+}
+
+}  // namespace rq

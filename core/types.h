@@ -1,0 +1,18 @@
+// core/types.h: the numeric types every room of railquake shares.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <cstdint>
+#include <vector>
+
+namespace rq {
+
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using SparseMatrix = Eigen::SparseMatrix<double>;  // column major
+using Triplet = Eigen::Triplet<double>;
+using Triplets = std::vector<Triplet>;
+
+}  // namespace rq

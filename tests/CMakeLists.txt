@@ -1,0 +1,12 @@
+# one test executable per tests/test_*.cpp, each GoogleTest case a ctest test
+include(GoogleTest)
+file(GLOB RAILQUAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${RAILQUAKE_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE railquake_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RAILQUAKE_BINARY="$<TARGET_FILE:railquake>")
+  add_dependencies(${name} railquake)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
