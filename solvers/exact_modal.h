@@ -1,0 +1,105 @@
+// solvers/exact_modal.h: the exact time integration of seed §5.2.
+//
+// for a modal system (M = I, K = diag omega^2, seed eq. 11-12) every modal equation
+//
+//   z_i'' + c_ii z_i' + omega_i^2 z_i = p_i(t),   p_i = f_i(t, q, q') - sum_{j!=i} C_ij q_j'
+//
+// is integrated in closed form over each step, with p approximated by a polynomial of
+// degree m that interpolates p at m + 1 nodes theta_j h of the step (solvers/
+// modal_transfer.h gives the closed form, accurate for every omega h):
+//   m = 0: one node, theta = 0 (p held at its start value: explicit, order 1);
+//   m = 1: theta = 0, 1 (p linear between the step ends, the paper's choice; order 2);
+//   m = 2: theta = 0, 1/2, 1 (Lobatto; order 4);
+//   m = 3: theta = 0, (5 - sqrt 5)/10, (5 + sqrt 5)/10, 1 (Lobatto; order 6).
+// the interpolant is exact for forcing that is a polynomial in t of degree <= m.
+// p at the nodes depends on the unknown states there, so each step iterates (fixed
+// point): nodal states from the current nodal forces, forces from those states, until
+// the largest change of a nodal force (the unbalanced force, in N) is below
+// force_atol + force_rtol max|p|. the first guess extrapolates the previous step's
+// polynomial. p at theta = 1 is reused as the next step's p at theta = 0.
+//
+// the state update adds the step's increment with compensated (Kahan) summation, so
+// that 1e8 tiny increments do not lose their low-order bits (State::q_lo, v_lo).
+//
+// events: where the system has switching functions (a contact opening or closing), a
+// sign change over a step is located by Illinois regula falsi on the sub-step length,
+// the step is split there and continued, so the kink of f falls on a step boundary.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "solvers/integrator.h"
+#include "solvers/modal_transfer.h"
+
+namespace rq {
+
+struct ExactModalOptions {
+  int degree = 1;              // m, 0..3
+  double force_rtol = 1e-12;   // unbalanced force tolerance, relative to max |p|
+  double force_atol = 1e-12;   // N
+  int max_iterations = 50;
+  bool locate_events = true;
+  bool compensated = true;     // Kahan summation of the state increments
+  int max_events_per_step = 32;
+
+  void Validate() const;       // throws InputError
+};
+
+class ExactModal final : public Integrator {
+ public:
+  explicit ExactModal(ExactModalOptions options = {});
+  std::string Name() const override { return "exact"; }
+  void Initialize(const SecondOrderSystem& sys, State& state) override;
+  void AdvanceTo(State& state, int64_t n_target) override;
+  // one grid step.
+  void Step(State& state);
+
+  const ExactModalOptions& options() const { return opt_; }
+  // the node positions theta_j (m + 1) of a degree.
+  static std::vector<double> Nodes(int degree);
+
+ private:
+  static constexpr int kMaxNodes = ModalTransfer::kMaxDegree + 1;
+  // closed-form weights that give the state at node theta_j of a step of length L
+  // from the start state and the nodal forces P_0..P_m (per mode).
+  struct NodeWeights {
+    double ezz, ezv, evz, evv;
+    double wz[kMaxNodes], wv[kMaxNodes];
+  };
+  struct Plan {
+    double length = 0;
+    // weights[j * n + i]: node j = 1..m (index j-1), mode i
+    std::vector<NodeWeights> weights;
+  };
+  void BuildPlan(double length, Plan& plan) const;
+  // integrates one (sub)step of `plan` from (q0, v0) at time t_begin with nodal force
+  // guesses in P_; on return node m of zn_/vn_ holds the end state increment inputs.
+  // returns iterations; throws StepFailure when it does not converge.
+  int SolveStep(const Plan& plan, double t_begin, const State& state, bool predict);
+  void EvalNodeForce(double t, int node);
+  void Commit(State& state, const Plan& plan, double t_end);
+  void EndState(const Plan& plan, const State& state, Vector& q, Vector& v) const;
+
+  ExactModalOptions opt_;
+  const SecondOrderSystem* sys_ = nullptr;
+  int n_ = 0, m_ = 0, nodes_ = 1;
+  std::vector<double> theta_;
+  Vector c_diag_, k_diag_;
+  SparseMatrix c_off_;
+  bool has_off_ = false;
+  // inverse Vandermonde (a_k from nodal values) and the extrapolation of the
+  // previous step's polynomial to this step's nodes.
+  double vinv_[kMaxNodes][kMaxNodes] = {};
+  double extrap_[kMaxNodes][kMaxNodes] = {};
+
+  Plan main_plan_, sub_plan_;
+  // per node: forces (n), state (n)
+  std::array<Vector, kMaxNodes> P_, P_prev_, P_new_, zn_, vn_;
+  Vector f_buf_, s_start_, s_end_, q_trial_, v_trial_;
+  std::vector<int> sign_;
+  bool has_prev_ = false;
+  int64_t last_n_ = -1;
+};
+
+}  // namespace rq

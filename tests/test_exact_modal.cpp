@@ -1,0 +1,435 @@
+// the exact modal integrator (seed §5.2) against closed forms: the transfer
+// coefficients by quadrature of the closed-form impulse response, polynomial forcing
+// of degree <= m reproduced to round-off, observed orders, non-diagonal modal
+// damping against a matrix exponential, tiny steps, failures and events.
+#include <gtest/gtest.h>
+
+#include <unsupported/Eigen/MatrixFunctions>
+#include <cmath>
+#include <vector>
+
+#include "core/force_terms.h"
+#include "solvers/exact_modal.h"
+#include "solvers/modal_transfer.h"
+#include "verification/sdof_reference.h"
+
+namespace rq {
+namespace {
+
+using LD = long double;
+
+// ---- closed-form impulse response g (g'' + c g' + k g = 0, g(0) = 0, g'(0) = 1) ----
+struct Impulse {
+  LD c, k;
+  LD g(LD t) const {
+    if (k == 0) return c == 0 ? t : -std::expm1(-c * t) / c;
+    const LD a = c / 2, lam = k - a * a;
+    if (lam > 0) {
+      const LD wd = std::sqrt(lam);
+      return std::exp(-a * t) * std::sin(wd * t) / wd;
+    }
+    if (lam == 0) return t * std::exp(-a * t);
+    const LD s = std::sqrt(-lam);
+    return std::exp(-a * t) * std::sinh(s * t) / s;
+  }
+  LD dg(LD t) const {
+    if (k == 0) return c == 0 ? 1 : std::exp(-c * t);
+    const LD a = c / 2, lam = k - a * a;
+    if (lam > 0) {
+      const LD wd = std::sqrt(lam);
+      return std::exp(-a * t) * (std::cos(wd * t) - a * std::sin(wd * t) / wd);
+    }
+    if (lam == 0) return std::exp(-a * t) * (1 - a * t);
+    const LD s = std::sqrt(-lam);
+    return std::exp(-a * t) * (std::cosh(s * t) - a * std::sinh(s * t) / s);
+  }
+  LD ddg(LD t) const { return -c * dg(t) - k * g(t); }
+};
+
+// 20-point Gauss-Legendre on [0, 1] in long double (Newton on P_20).
+struct Gauss {
+  std::vector<LD> x, w;
+  Gauss() {
+    const int n = 20;
+    const LD pi = 3.141592653589793238462643383279502884L;
+    for (int i = 1; i <= n; ++i) {
+      LD z = std::cos(pi * (i - 0.25L) / (n + 0.5L)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        LD p0 = 1, p1 = z;
+        for (int k = 2; k <= n; ++k) {
+          const LD p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (z * p1 - p0) / (z * z - 1);
+        const LD dz = p1 / dp;
+        z -= dz;
+        if (std::fabs(dz) < 1e-21L) break;
+      }
+      x.push_back((1 - z) / 2);
+      w.push_back(1 / ((1 - z * z) * dp * dp));
+    }
+  }
+  template <class F>
+  LD Integrate(F f, LD a, LD b, int panels) const {
+    LD sum = 0;
+    const LD hp = (b - a) / panels;
+    for (int p = 0; p < panels; ++p)
+      for (size_t i = 0; i < x.size(); ++i) sum += w[i] * hp * f(a + hp * (p + x[i]));
+    return sum;
+  }
+};
+
+void ExpectRel(double got, LD want, double rel, const char* what, double wh) {
+  if (want == 0) {
+    EXPECT_EQ(got, 0.0) << what << " at omega h = " << wh;
+    return;
+  }
+  EXPECT_LE(std::fabs((LD(got) - want) / want), rel)
+      << what << " at omega h = " << wh << ": got " << got << ", want " << double(want);
+}
+
+struct ModeCase {
+  const char* name;
+  double omega;  // rad/s
+  double zeta;   // k = omega^2, c = 2 zeta omega; omega = 0 with c given below
+  double c_rigid;
+};
+
+class TransferTest : public ::testing::TestWithParam<ModeCase> {};
+
+TEST_P(TransferTest, CoefficientsMatchQuadratureOfTheClosedForm) {
+  const ModeCase mc = GetParam();
+  const Gauss gauss;
+  for (double wh : {1e-12, 1e-9, 1e-6, 1e-4, 1e-2, 0.1, 0.5, 1.0, 3.0, 10.0}) {
+    const double h = (mc.omega > 0 ? wh / mc.omega : wh / std::max(mc.c_rigid, 1.0));
+    const double k = mc.omega * mc.omega;
+    const double c = mc.omega > 0 ? 2 * mc.zeta * mc.omega : mc.c_rigid;
+    const Impulse g{c, k};
+    const ModalTransfer t = ComputeModalTransfer(c, k, h);
+    const int panels = 1 + static_cast<int>(2 * h * (std::fabs(c) + std::sqrt(k)));
+    const LD H = h;
+    // transfer coefficients are rounded to double after a long double computation and
+    // at most ~5 halvings at omega h = 10: a few 1e-16 relative. the quadrature is
+    // good to ~1e-18. 2e-15 leaves room for the doubling's growth of rounding.
+    const double tol = 2e-15;
+    ExpectRel(t.ezv, g.g(H), tol, "ezv", wh);
+    ExpectRel(t.evz, -LD(k) * g.g(H), tol, "evz", wh);
+    ExpectRel(t.ezz, -LD(k) * gauss.Integrate([&](LD s) { return g.g(s); }, 0, H, panels), tol,
+              "ezz", wh);
+    ExpectRel(t.evv, gauss.Integrate([&](LD s) { return g.ddg(s); }, 0, H, panels), tol, "evv",
+              wh);
+    for (int j = 0; j <= 3; ++j) {
+      const LD gz = gauss.Integrate(
+          [&](LD s) { return g.g(H - s) * std::pow(s / H, LD(j)); }, 0, H, panels);
+      const LD gv = gauss.Integrate(
+          [&](LD s) { return g.dg(H - s) * std::pow(s / H, LD(j)); }, 0, H, panels);
+      ExpectRel(t.gz[j], gz, tol, "gz", wh);
+      ExpectRel(t.gv[j], gv, tol, "gv", wh);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ModeTypes, TransferTest,
+    ::testing::Values(ModeCase{"underdamped", 2.0, 0.1, 0}, ModeCase{"critical", 2.0, 1.0, 0},
+                      ModeCase{"overdamped", 2.0, 3.0, 0}, ModeCase{"undamped", 2.0, 0.0, 0},
+                      ModeCase{"rigid_damped", 0.0, 0.0, 0.7},
+                      ModeCase{"rigid_free", 0.0, 0.0, 0.0}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// ---- polynomial forcing: the interpolant is exact, so is the step ----
+
+class TimePolynomialForce final : public ForceTerm {
+ public:
+  explicit TimePolynomialForce(std::vector<double> b) : b_(std::move(b)) {}
+  std::string Name() const override { return "poly"; }
+  void AddForce(double t, const Vector&, const Vector&, Vector& f) const override {
+    double p = 0;
+    for (size_t j = b_.size(); j-- > 0;) p = p * t + b_[j];
+    f[0] += p;
+  }
+  bool HasJacobian() const override { return true; }
+
+ private:
+  std::vector<double> b_;
+};
+
+// z(t) for z'' + c z' + k z = sum b_j t^j, z(0) = z0, z'(0) = v0: polynomial
+// particular solution plus the closed-form homogeneous part.
+LD PolyExact(LD c, LD k, const std::vector<double>& b, LD z0, LD v0, LD t) {
+  const int d = static_cast<int>(b.size()) - 1;
+  if (k == 0 && c == 0) {
+    LD z = z0 + v0 * t;
+    for (int j = 0; j <= d; ++j) z += b[j] * std::pow(t, LD(j + 2)) / ((j + 1) * (j + 2));
+    return z;
+  }
+  // k p_j + c (j+1) p_{j+1} + (j+2)(j+1) p_{j+2} = b_j
+  std::vector<LD> p(d + 3, 0);
+  for (int j = d; j >= 0; --j)
+    p[j] = (b[j] - c * (j + 1) * p[j + 1] - LD(j + 2) * (j + 1) * p[j + 2]) / k;
+  LD P0 = p[0], dP0 = p[1], Pt = 0;
+  for (int j = d; j >= 0; --j) Pt = Pt * t + p[j];
+  const Impulse g{c, k};
+  const LD y0 = z0 - P0, y1 = v0 - dP0;
+  // homogeneous: y = y0 (g' + c g) + y1 g
+  return Pt + y0 * (g.dg(t) + c * g.g(t)) + y1 * g.g(t);
+}
+
+TEST(ExactModal, PolynomialForcingOfDegreeUpToMIsExactForEveryModeType) {
+  const std::vector<std::pair<double, double>> modes = {
+      {2.0, 0.1}, {2.0, 1.0}, {2.0, 3.0}, {2.0, 0.0}, {0.0, 0.0}};
+  const std::vector<double> b_all = {1.5, -0.8, 0.3, -0.05};
+  for (int m = 0; m <= 3; ++m) {
+    for (int d = 0; d <= m; ++d) {
+      const std::vector<double> b(b_all.begin(), b_all.begin() + d + 1);
+      for (auto [omega, zeta] : modes) {
+        for (double h : {0.01, 0.5}) {
+          Vector om(1), ze(1);
+          om << omega;
+          ze << zeta;
+          SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
+          sys.AddForceTerm(std::make_shared<TimePolynomialForce>(b));
+          ExactModalOptions opt;
+          opt.degree = m;
+          ExactModal ex(opt);
+          State s = MakeState(1, 0.0, h);
+          s.q[0] = 0.3;
+          s.v[0] = -0.2;
+          ex.Initialize(sys, s);
+          const int steps = static_cast<int>(std::lround(5.0 / h));
+          double max_err = 0, scale = 1e-300;
+          for (int n = 1; n <= steps; ++n) {
+            ex.AdvanceTo(s, n);
+            const LD ref = PolyExact(2 * zeta * omega, omega * omega, b, 0.3, -0.2, s.time());
+            max_err = std::max(max_err, double(std::fabs(s.q[0] - ref)));
+            scale = std::max(scale, double(std::fabs(ref)));
+          }
+          // round-off only: ~steps x 1e-16 relative, 1e-12 leaves a margin of 20 at 500 steps
+          EXPECT_LE(max_err, 1e-12 * scale)
+              << "m=" << m << " d=" << d << " omega=" << omega << " zeta=" << zeta << " h=" << h;
+        }
+      }
+    }
+  }
+}
+
+// ---- observed order: part of the stiffness moved into f ----
+
+class LinearSpringForce final : public ForceTerm {
+ public:
+  LinearSpringForce(double kappa, double f0, double big_omega)
+      : kappa_(kappa), f0_(f0), w_(big_omega) {}
+  std::string Name() const override { return "spring+harmonic"; }
+  void AddForce(double t, const Vector& q, const Vector&, Vector& f) const override {
+    f[0] += -kappa_ * q[0] + f0_ * std::cos(w_ * t);
+  }
+  bool HasJacobian() const override { return true; }
+  void AddJacobian(double, const Vector&, const Vector&, Triplets& dq, Triplets&) const override {
+    dq.emplace_back(0, 0, -kappa_);
+  }
+
+ private:
+  double kappa_, f0_, w_;
+};
+
+// z'' + c z' + K z = F cos(W t) in closed form (K = omega^2 + kappa, underdamped).
+LD HarmonicExact(LD c, LD K, LD F, LD W, LD z0, LD v0, LD t) {
+  // steady state A cos + B sin
+  const LD den = (K - W * W) * (K - W * W) + c * c * W * W;
+  const LD A = F * (K - W * W) / den, B = F * c * W / den;
+  const Impulse g{c, K};
+  const LD y0 = z0 - A, y1 = v0 - B * W;
+  return A * std::cos(W * t) + B * std::sin(W * t) + y0 * (g.dg(t) + c * g.g(t)) + y1 * g.g(t);
+}
+
+double ErrorAt(int m, double h) {
+  Vector om(1), ze(1);
+  om << 2.0;
+  ze << 0.05;
+  SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
+  sys.AddForceTerm(std::make_shared<LinearSpringForce>(3.0, 1.0, 1.3));
+  ExactModalOptions opt;
+  opt.degree = m;
+  opt.force_rtol = 1e-15;
+  opt.force_atol = 1e-15;
+  ExactModal ex(opt);
+  State s = MakeState(1, 0.0, h);
+  s.q[0] = 0.5;
+  ex.Initialize(sys, s);
+  const int steps = static_cast<int>(std::lround(4.0 / h));
+  double err = 0;
+  for (int n = 1; n <= steps; ++n) {
+    ex.AdvanceTo(s, n);
+    err = std::max(err, double(std::fabs(s.q[0] - HarmonicExact(0.2, 7.0, 1.0, 1.3, 0.5, 0.0, s.time()))));
+  }
+  return err;
+}
+
+TEST(ExactModal, ObservedOrderIs1_2_4_6ForDegrees0To3) {
+  // orders: m = 0 exponential Euler (1); m >= 1 collocation at m + 1 Lobatto nodes (2m)
+  const int expected[4] = {1, 2, 4, 6};
+  const double h0[4] = {0.02, 0.04, 0.1, 0.2};
+  for (int m = 0; m <= 3; ++m) {
+    const double e1 = ErrorAt(m, h0[m]), e2 = ErrorAt(m, h0[m] / 2), e3 = ErrorAt(m, h0[m] / 4);
+    const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e3);
+    std::printf("m=%d errors %.3e %.3e %.3e  orders %.2f %.2f\n", m, e1, e2, e3, p1, p2);
+    // asymptotic rate within 0.3 (the pre-asymptotic term shows in the first pair)
+    EXPECT_NEAR(p2, expected[m], 0.3) << "m=" << m;
+  }
+}
+
+// ---- non-diagonal modal damping against the matrix exponential ----
+
+TEST(ExactModal, NonDiagonalModalDampingMatchesTheMatrixExponential) {
+  Vector w2(2);
+  w2 << 1.0, 9.0;
+  Eigen::Matrix2d cd;
+  cd << 0.2, 0.15, 0.15, 0.5;
+  SparseMatrix c = cd.sparseView();
+  const SecondOrderSystem sys = SecondOrderSystem::Modal(w2, c);
+  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+  a.block<2, 2>(0, 2).setIdentity();
+  a(2, 0) = -1.0;
+  a(3, 1) = -9.0;
+  a.block<2, 2>(2, 2) = -cd;
+  Eigen::Vector4d y0(1.0, -0.5, 0.0, 1.0);
+  auto error = [&](int m, double h) {
+    ExactModalOptions opt;
+    opt.degree = m;
+    opt.force_rtol = 1e-15;
+    ExactModal ex(opt);
+    State s = MakeState(2, 0.0, h);
+    s.q << y0[0], y0[1];
+    s.v << y0[2], y0[3];
+    ex.Initialize(sys, s);
+    ex.AdvanceTo(s, std::lround(5.0 / h));
+    const Eigen::Vector4d y = (a * s.time()).exp() * y0;
+    Eigen::Vector4d got(s.q[0], s.q[1], s.v[0], s.v[1]);
+    return (got - y).cwiseAbs().maxCoeff();
+  };
+  // the off-diagonal damping is iterated as a force, so the scheme keeps its order:
+  // 2 for m = 1, 4 for m = 2 (within 0.2 of the rate); m = 3 reaches round-off
+  const double e1 = error(1, 0.01), e1h = error(1, 0.005);
+  EXPECT_NEAR(std::log2(e1 / e1h), 2.0, 0.2) << e1 << " " << e1h;
+  const double e2 = error(2, 0.04), e2h = error(2, 0.02);
+  EXPECT_NEAR(std::log2(e2 / e2h), 4.0, 0.2) << e2 << " " << e2h;
+  // m = 3 at h = 0.01 (omega h = 0.03): order 6 error ~ 1e-14, plus round-off of 500
+  // steps ~ 1e-13: 1e-12
+  EXPECT_LE(error(3, 0.01), 1e-12);
+}
+
+// ---- tiny steps: no round-off drift ----
+
+TEST(ExactModal, TinyStepsStayOnTheClosedFormWithGravity) {
+  const SdofProblem p = SeedSdofProblem(false);
+  Vector om(1), ze(1);
+  om << p.omega_rad_s;
+  ze << p.damping_ratio;
+  SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
+  sys.AddForceTerm(std::make_shared<ConstantForce>(Vector::Constant(1, p.gravity_N)));
+  ExactModal ex;
+  const double h = 1e-7;
+  State s = MakeState(1, 0.0, h);
+  ex.Initialize(sys, s);
+  const double w = p.omega_rad_s, z = p.damping_ratio, wd = w * std::sqrt(1 - z * z);
+  const double xs = p.gravity_N / (w * w);
+  double max_err = 0;
+  for (int k = 1; k <= 100; ++k) {
+    ex.AdvanceTo(s, k * 10000);
+    const double t = s.time();
+    const double xr =
+        xs * (1 - std::exp(-z * w * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t)));
+    max_err = std::max(max_err, std::fabs(s.q[0] - xr));
+  }
+  // 1e6 steps to x ~ 0.05 m: compensated summation keeps it at a few ulps of x, the
+  // closed form here is double (cancellation in 1 - e(...) ~ 1e-16 x_s = 2.5e-15)
+  EXPECT_LE(max_err, 2e-14);
+}
+
+// ---- failures ----
+
+TEST(ExactModal, RefusesANonModalSystem) {
+  SparseMatrix m(1, 1), c(1, 1), k(1, 1);
+  m.insert(0, 0) = 2.0;
+  k.insert(0, 0) = 1.0;
+  const SecondOrderSystem sys(m, c, k);
+  ExactModal ex;
+  State s = MakeState(1, 0.0, 0.01);
+  try {
+    ex.Initialize(sys, s);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("modal system"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExactModal, RefusesDegreeOutOfRange) {
+  ExactModalOptions opt;
+  opt.degree = 4;
+  EXPECT_THROW(ExactModal{opt}, InputError);
+}
+
+TEST(ExactModal, NonConvergedIterationFailsWithTimeAndResidual) {
+  SdofProblem p = SeedSdofProblem(true);
+  Vector om(1), ze(1);
+  om << p.omega_rad_s;
+  ze << p.damping_ratio;
+  SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
+  sys.AddForceTerm(std::make_shared<ConstantForce>(Vector::Constant(1, p.gravity_N)));
+  sys.AddForceTerm(std::make_shared<GapSpring>(0, p.stiffness_N_per_m, p.gap_m));
+  ExactModalOptions opt;
+  opt.max_iterations = 1;
+  ExactModal ex(opt);
+  State s = MakeState(1, 0.0, 1e-3);
+  s.q[0] = 0.05;  // inside the contact: f changes over the step
+  ex.Initialize(sys, s);
+  try {
+    ex.AdvanceTo(s, 10);
+    FAIL() << "no exception";
+  } catch (const StepFailure& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("did not converge"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("t = 0"), std::string::npos) << msg;
+    EXPECT_EQ(s.n, 0);  // the state stays at the last grid point reached
+  }
+}
+
+// ---- contact onset located inside the step ----
+
+TEST(ExactModal, LocatingTheContactOnsetRemovesTheKinkError) {
+  const SdofProblem p = SeedSdofProblem(true);
+  const SdofReference ref(p, 1.0);
+  auto run = [&](bool locate) {
+    Vector om(1), ze(1);
+    om << p.omega_rad_s;
+    ze << p.damping_ratio;
+    SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
+    sys.AddForceTerm(std::make_shared<ConstantForce>(Vector::Constant(1, p.gravity_N)));
+    sys.AddForceTerm(std::make_shared<GapSpring>(0, p.stiffness_N_per_m, p.gap_m));
+    ExactModalOptions opt;
+    opt.degree = 3;
+    opt.locate_events = locate;
+    ExactModal ex(opt);
+    State s = MakeState(1, 0.0, 1e-3);
+    ex.Initialize(sys, s);
+    double err = 0;
+    for (int n = 1; n <= 1000; ++n) {
+      ex.AdvanceTo(s, n);
+      err = std::max(err, std::fabs(s.q[0] - ref.x(s.time())));
+    }
+    return std::make_pair(err, ex.stats().events);
+  };
+  const auto [err_on, events_on] = run(true);
+  const auto [err_off, events_off] = run(false);
+  std::printf("located: error %.3e with %lld events; not located: %.3e\n", err_on,
+              static_cast<long long>(events_on), err_off);
+  EXPECT_EQ(events_on, static_cast<long long>(ref.switch_times().size()));
+  EXPECT_EQ(events_off, 0);
+  // m = 3 (order 6) at omega_c h = 0.07 in contact: ~1e-10 of the 1e-2 m amplitude
+  EXPECT_LE(err_on, 1e-9);
+  EXPECT_LT(err_on, err_off / 10);
+}
+
+}  // namespace
+}  // namespace rq
