@@ -1,0 +1,206 @@
+// solvers/sundials_common.h: what the CVODE and IDA adapters share: ownership of
+// SUNDIALS objects (RAII), return-flag names, the guard that keeps C++ exceptions out
+// of SUNDIALS' C frames, SUNDIALS' own error messages, the constant mass-matrix solve
+// M x = b, and the copy of an Eigen Jacobian into a SUNDIALS dense or CSC matrix.
+//
+// this header is private to solvers/sundials_*.cpp: the public headers (cvode, ida)
+// include no SUNDIALS header.
+#pragma once
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nonlinearsolver.h>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+#include <exception>
+#include <memory>
+#include <string>
+#include <type_traits>
+
+#include "core/second_order_system.h"
+#include "core/verify.h"
+
+namespace rq::sundials {
+
+// one SUNContext, freed last (declare it before every object created from it).
+class Context {
+ public:
+  Context();
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  SUNContext get() const { return ctx_; }
+
+ private:
+  SUNContext ctx_ = nullptr;
+};
+
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix a) const { SUNMatDestroy(a); }
+};
+struct LinearSolverDeleter {
+  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+};
+struct NonlinearSolverDeleter {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using LinearSolverPtr =
+    std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
+using NonlinearSolverPtr =
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
+
+// a serial vector of length n; throws InternalError when SUNDIALS cannot allocate it.
+VectorPtr MakeVector(sunindextype n, SUNContext ctx);
+
+// views of a serial vector's data (no copy).
+inline Eigen::Map<Vector> View(N_Vector v) {
+  return Eigen::Map<Vector>(N_VGetArrayPointer(v), N_VGetLength(v));
+}
+
+// the name CVodeGetReturnFlagName / IDAGetReturnFlagName returned; they malloc it,
+// this frees it.
+std::string TakeFlagName(char* malloced_name);
+
+// keeps C++ exceptions out of SUNDIALS' C frames. a callback runs its body through
+// Run(): on an exception the first one is stored and -1 (unrecoverable) goes back to
+// SUNDIALS; once one is stored every later callback fails at once. after the solver
+// returns, RethrowIfFailed() throws the original exception.
+class CallbackGuard {
+ public:
+  template <class Body>
+  int Run(Body&& body) noexcept {
+    if (error_) return -1;
+    try {
+      body();
+      return 0;
+    } catch (...) {
+      error_ = std::current_exception();
+      return -1;
+    }
+  }
+  bool failed() const { return error_ != nullptr; }
+  void RethrowIfFailed() {
+    if (!error_) return;
+    std::exception_ptr e = error_;
+    error_ = nullptr;
+    std::rethrow_exception(e);
+  }
+
+ private:
+  std::exception_ptr error_;
+};
+
+// takes SUNDIALS' own error and warning messages instead of letting them go to stderr;
+// the adapters put the last error into the StepFailure they throw.
+class ErrorLog {
+ public:
+  // matches CVErrHandlerFn and IDAErrHandlerFn; data is the ErrorLog.
+  static void Handler(int error_code, const char* module, const char* function, char* msg,
+                      void* data);
+  const std::string& last_error() const { return last_error_; }
+  long warnings() const { return warnings_; }
+  void Clear() { last_error_.clear(); }
+
+ private:
+  std::string last_error_;
+  long warnings_ = 0;
+};
+
+// M x = b for the constant mass matrix (n x n), factored once: identity (modal form),
+// diagonal, sparse LDL^T, or sparse LU where LDL^T fails.
+class MassSolver {
+ public:
+  void Factor(const SecondOrderSystem& sys);
+  bool is_identity() const { return kind_ == Kind::kIdentity; }
+  // x (n) = M^-1 b (n). no heap allocation, except on the LU fallback.
+  void Solve(const Vector& b, Eigen::Ref<Vector> x) const;
+  // M^-1 b for a sparse b (n x k).
+  SparseMatrix Solve(const SparseMatrix& b) const;
+
+ private:
+  enum class Kind { kIdentity, kDiagonal, kLdlt, kLu };
+  Kind kind_ = Kind::kIdentity;
+  Vector inv_diag_;
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt_;
+  Eigen::SparseLU<SparseMatrix> lu_;
+  mutable Vector work_;  // (n) for the LDL^T solve
+};
+
+// the options both adapters share, checked before anything is built.
+struct CommonOptions {
+  double rtol, atol, max_step_s;
+  long max_num_steps;
+  int max_order, order_cap;  // 0 = default, else 1..order_cap
+  bool sparse;
+};
+
+// throws InputError "<solver>: options.<name> ..." for a bad option, a state whose
+// sizes do not match sys, a grid step that is not positive, or sparse without the
+// force Jacobian (naming the terms that have none).
+void CheckSetup(const std::string& solver, const CommonOptions& options,
+                const SecondOrderSystem& sys, const State& state);
+
+// x with 10 significant digits, for messages.
+std::string Num(double x);
+
+// y (2n) = [q + q_lo; v + v_lo], the true state (the low parts only when present).
+void LoadState(const State& state, int n, double* y);
+
+// the grid point an adapter last returned. its SUNDIALS memory sits at that point
+// unless invalidated (a failure, or a step under way); when the state no longer matches
+// it was changed from outside and the solver must be re-initialised from it.
+class LastPoint {
+ public:
+  void Record(const State& state);
+  void Invalidate() { valid_ = false; }
+  bool Matches(const State& state) const;
+
+ private:
+  bool valid_ = false;
+  int64_t n_ = 0;
+  double t0_ = 0.0, h_ = 0.0;
+  Vector q_, v_;
+};
+
+// df/dq, df/dv (n x n) of the total force by forward differences of sys.Force, for
+// systems whose force terms have no Jacobian, where SUNDIALS' own difference
+// quotients cannot be used (fixed-step mode: they size the increment from the error
+// weights, which that mode scales by 1e-100). the increment for x_j is
+// sqrt(eps) max(|x_j|, atol / max(rtol, sqrt(eps))). 2n + 1 evaluations of f, counted in
+// force_evals; the vectors are preallocated, the sparse results are not.
+class DifferenceJacobian {
+ public:
+  void Resize(int n);
+  void Evaluate(const SecondOrderSystem& sys, double t, const Vector& q, const Vector& v,
+                double rtol, double atol, SparseMatrix& dfdq, SparseMatrix& dfdv,
+                int64_t& force_evals);
+
+ private:
+  Vector f0_, f1_, x_;
+  Matrix dense_;
+};
+
+// a (N x N SUNDIALS dense matrix) = j (N x N).
+void WriteDense(const SparseMatrix& j, SUNMatrix a);
+
+// copies j (N x N) into a SUNDIALS CSC matrix on a pattern that only grows: the union
+// of every j written so far and the full diagonal (explicit zeros included), so that
+// SUNMatScaleAddI keeps the pattern and KLU can refactor on its symbolic analysis.
+// Write() returns true when the pattern grew: KLU must then redo the analysis.
+class GrowingPattern {
+ public:
+  bool Write(const SparseMatrix& j, SUNMatrix a);
+
+ private:
+  SparseMatrix pattern_;  // structure only
+};
+
+}  // namespace rq::sundials
