@@ -138,73 +138,107 @@ void ExactModal::Initialize(const SecondOrderSystem& sys, State& state) {
   has_off_ = c_off_.nonZeros() > 0;
 
   for (int j = 0; j < kMaxNodes; ++j) {
-    P_[j] = Vector::Zero(n_);
-    P_prev_[j] = Vector::Zero(n_);
-    P_new_[j] = Vector::Zero(n_);
     zn_[j] = Vector::Zero(n_);
     vn_[j] = Vector::Zero(n_);
   }
+  for (auto& b : bank_) b.assign(static_cast<size_t>(kMaxNodes) * n_, 0.0);
+  p_new_.assign(static_cast<size_t>(kMaxNodes) * n_, 0.0);
+  cur_ = 0;
   f_buf_ = Vector::Zero(n_);
+  events_ = opt_.locate_events && sys.NumSwitches() > 0;
   q_trial_ = Vector::Zero(n_);
   v_trial_ = Vector::Zero(n_);
+  yq_ = Vector::Zero(n_);
+  yv_ = Vector::Zero(n_);
   if (state.q_lo.size() != n_) state.q_lo = Vector::Zero(n_);
   if (state.v_lo.size() != n_) state.v_lo = Vector::Zero(n_);
   BuildPlan(state.h, main_plan_);
 
   zn_[0] = state.q;
   vn_[0] = state.v;
-  EvalNodeForce(state.time(), 0);
-  P_[0] = P_new_[0];
+  EvalNodeForce(state.time(), 0, P(0));
   has_prev_ = false;
   sign_.assign(sys.NumSwitches(), 0);
   if (sys.NumSwitches() > 0) {
     sys.Switches(state.time(), state.q, state.v, s_start_);
     for (int i = 0; i < s_start_.size(); ++i) sign_[i] = (s_start_[i] > 0) - (s_start_[i] < 0);
   }
-  state.a = P_[0] - c_diag_.cwiseProduct(state.v) - k_diag_.cwiseProduct(state.q);
+  SetAcceleration(state);
   last_n_ = state.n;
 }
 
-void ExactModal::EvalNodeForce(double t, int node) {
-  sys_->Force(t, zn_[node], vn_[node], P_new_[node]);
-  if (has_off_) P_new_[node].noalias() -= c_off_ * vn_[node];
+void ExactModal::SetAcceleration(State& state) const {
+  // P(0) is p at the current state, -C_off v included
+  state.a.resize(n_);
+  const double* p0 = bank_[cur_].data();
+  for (int i = 0; i < n_; ++i) state.a[i] = p0[i] - c_diag_[i] * state.v[i] - k_diag_[i] * state.q[i];
+}
+
+void ExactModal::EvalNodeForce(double t, int node, double* out) {
+  sys_->Force(t, zn_[node], vn_[node], f_buf_);
+  if (has_off_) f_buf_.noalias() -= c_off_ * vn_[node];
+  const double* f = f_buf_.data();
+  for (int i = 0; i < n_; ++i) out[i] = f[i];
   ++stats_.force_evals;
 }
 
 int ExactModal::SolveStep(const Plan& plan, double t_begin, const State& state, bool predict) {
-  if (m_ == 0) return 0;  // explicit: p = P_[0] over the step
+  switch (nodes_) {  // the node count as a constant, so the small loops unroll
+    case 1: return 0;  // m = 0, explicit: p = P(0) over the step
+    case 2: return SolveStepN<2>(plan, t_begin, state, predict);
+    case 3: return SolveStepN<3>(plan, t_begin, state, predict);
+    default: return SolveStepN<4>(plan, t_begin, state, predict);
+  }
+}
+
+template <int N>
+int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state, bool predict) {
   if (predict && has_prev_) {
-    for (int j = 1; j < nodes_; ++j) {
-      P_[j].setZero();
-      for (int l = 0; l < nodes_; ++l) P_[j] += extrap_[j][l] * P_prev_[l];
+    const double* pp[N];
+    for (int l = 0; l < N; ++l) pp[l] = Pprev(l);
+    for (int j = 1; j < N; ++j) {
+      double* pj = P(j);
+      for (int i = 0; i < n_; ++i) {
+        double sum = 0;
+        for (int l = 0; l < N; ++l) sum += extrap_[j][l] * pp[l][i];
+        pj[i] = sum;
+      }
     }
   } else {
-    for (int j = 1; j < nodes_; ++j) P_[j] = P_[0];
+    for (int j = 1; j < N; ++j) std::copy(P(0), P(0) + n_, P(j));
   }
   const double* q0 = state.q.data();
   const double* v0 = state.v.data();
   for (int it = 1; it <= opt_.max_iterations; ++it) {
-    for (int j = 1; j < nodes_; ++j) {
+    double* p[N];
+    for (int l = 0; l < N; ++l) p[l] = P(l);
+    // nodal states from the current nodal forces (all of them before any is updated)
+    for (int j = 1; j < N; ++j) {
       const NodeWeights* w = &plan.weights[static_cast<size_t>(j - 1) * n_];
       double* zq = zn_[j].data();
       double* zv = vn_[j].data();
       for (int i = 0; i < n_; ++i) {
         double dz = w[i].ezz * q0[i] + w[i].ezv * v0[i];
         double dv = w[i].evz * q0[i] + w[i].evv * v0[i];
-        for (int l = 0; l < nodes_; ++l) {
-          dz += w[i].wz[l] * P_[l][i];
-          dv += w[i].wv[l] * P_[l][i];
+        for (int l = 0; l < N; ++l) {
+          dz += w[i].wz[l] * p[l][i];
+          dv += w[i].wv[l] * p[l][i];
         }
         zq[i] = q0[i] + dz;
         zv[i] = v0[i] + dv;
       }
-      EvalNodeForce(t_begin + theta_[j] * plan.length, j);
+      EvalNodeForce(t_begin + theta_[j] * plan.length, j, p_new_.data() + static_cast<size_t>(j) * n_);
     }
-    double r = 0, scale = P_[0].cwiseAbs().maxCoeff();
-    for (int j = 1; j < nodes_; ++j) {
-      r = std::max(r, (P_new_[j] - P_[j]).cwiseAbs().maxCoeff());
-      scale = std::max(scale, P_new_[j].cwiseAbs().maxCoeff());
-      std::swap(P_[j], P_new_[j]);
+    double r = 0, scale = 0;
+    for (int i = 0; i < n_; ++i) scale = std::max(scale, std::fabs(p[0][i]));
+    for (int j = 1; j < N; ++j) {
+      const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
+      double* po = p[j];
+      for (int i = 0; i < n_; ++i) {
+        r = std::max(r, std::fabs(pn[i] - po[i]));
+        scale = std::max(scale, std::fabs(pn[i]));
+        po[i] = pn[i];
+      }
     }
     if (r <= opt_.force_atol + opt_.force_rtol * scale) {
       stats_.iterations += it;
@@ -224,25 +258,46 @@ int ExactModal::SolveStep(const Plan& plan, double t_begin, const State& state, 
   return 0;  // unreachable
 }
 
-void ExactModal::EndState(const Plan& plan, const State& state, Vector& q, Vector& v) const {
+void ExactModal::EndState(const Plan& plan, const State& state, Vector& q, Vector& v) {
+  switch (nodes_) {
+    case 1: return EndStateN<1>(plan, state, q, v);
+    case 2: return EndStateN<2>(plan, state, q, v);
+    case 3: return EndStateN<3>(plan, state, q, v);
+    default: return EndStateN<4>(plan, state, q, v);
+  }
+}
+
+template <int N>
+void ExactModal::EndStateN(const Plan& plan, const State& state, Vector& q, Vector& v) {
   const int last = std::max(m_, 1) - 1;
   const NodeWeights* w = &plan.weights[static_cast<size_t>(last) * n_];
+  const double* p[N];
+  for (int l = 0; l < N; ++l) p[l] = P(l);
+  const double* q0 = state.q.data();
+  const double* v0 = state.v.data();
+  const double* qlo = state.q_lo.data();
+  const double* vlo = state.v_lo.data();
+  const bool comp = opt_.compensated;
   for (int i = 0; i < n_; ++i) {
-    double dz = w[i].ezz * state.q[i] + w[i].ezv * state.v[i];
-    double dv = w[i].evz * state.q[i] + w[i].evv * state.v[i];
-    for (int l = 0; l < nodes_; ++l) {
-      dz += w[i].wz[l] * P_[l][i];
-      dv += w[i].wv[l] * P_[l][i];
+    double dz = w[i].ezz * q0[i] + w[i].ezv * v0[i];
+    double dv = w[i].evz * q0[i] + w[i].evv * v0[i];
+    for (int l = 0; l < N; ++l) {
+      dz += w[i].wz[l] * p[l][i];
+      dv += w[i].wv[l] * p[l][i];
     }
-    // as Commit adds it, so that a trial end state and the committed one agree bit for bit
-    q[i] = state.q[i] + (dz + state.q_lo[i]);
-    v[i] = state.v[i] + (dv + state.v_lo[i]);
+    // compensated: y = increment + carried low part; Commit keeps what y loses in q + y
+    const double yq = comp ? dz + qlo[i] : dz;
+    const double yv = comp ? dv + vlo[i] : dv;
+    yq_[i] = yq;
+    yv_[i] = yv;
+    q[i] = q0[i] + yq;
+    v[i] = v0[i] + yv;
   }
 }
 
 void ExactModal::Step(State& state) {
   const double t_grid = state.time();
-  const bool events = opt_.locate_events && sys_->NumSwitches() > 0;
+  const bool events = events_;
   double offset = 0.0;       // s done within this grid step
   bool split = false;
   for (int ev = 0;; ++ev) {
@@ -255,16 +310,22 @@ void ExactModal::Step(State& state) {
     }
     const double t_begin = t_grid + offset;
     SolveStep(*plan, t_begin, state, full);
+    EndState(*plan, state, q_trial_, v_trial_);
     double theta_star = 1.0;
     int located = -1;
     if (events) {
-      EndState(*plan, state, q_trial_, v_trial_);
       sys_->Switches(t_begin + length, q_trial_, v_trial_, s_end_);
-      sys_->Switches(t_begin, state.q, state.v, s_start_);
-      for (int i = 0; i < s_end_.size(); ++i) {
-        if (sign_[i] == 0 || s_end_[i] * sign_[i] >= 0) continue;
+      bool crossed = false;
+      for (int i = 0; i < s_end_.size(); ++i)
+        if (sign_[i] != 0 && s_end_[i] * sign_[i] < 0) crossed = true;
+      if (crossed) {
+        s_full_end_ = s_end_;
+        sys_->Switches(t_begin, state.q, state.v, s_start_);
+      }
+      for (int i = 0; crossed && i < s_full_end_.size(); ++i) {
+        if (sign_[i] == 0 || s_full_end_[i] * sign_[i] >= 0) continue;
         // Illinois: a on the start side, b on the far side
-        double a = 0, fa = s_start_[i], b = 1, fb = s_end_[i];
+        double a = 0, fa = s_start_[i], b = 1, fb = s_full_end_[i];
         if (fa * sign_[i] <= 0) fa = sign_[i] * 1e-300;
         int side = 0;
         for (int it = 0; it < 100 && (b - a) > 1e-15; ++it) {
@@ -292,13 +353,21 @@ void ExactModal::Step(State& state) {
           theta_star = b;
           located = i;
         }
-        // restore s_end_ for the remaining switches of the full trial
+      }
+      if (crossed && located < 0) {
+        // no root strictly inside: take the full step as it was
+        SolveStep(*plan, t_begin, state, full);
         EndState(*plan, state, q_trial_, v_trial_);
-        sys_->Switches(t_begin + length, q_trial_, v_trial_, s_end_);
+        s_end_ = s_full_end_;
       }
     }
     if (located < 0 || theta_star >= 1.0) {
-      Commit(state, *plan, t_begin + length);
+      if (located >= 0) {  // the root sits at the step end
+        SolveStep(*plan, t_begin, state, full);
+        EndState(*plan, state, q_trial_, v_trial_);
+        sys_->Switches(t_begin + length, q_trial_, v_trial_, s_end_);
+      }
+      Commit(state, t_begin + length);
       if (events)
         for (int i = 0; i < s_end_.size(); ++i)
           if (s_end_[i] != 0) sign_[i] = (s_end_[i] > 0) - (s_end_[i] < 0);
@@ -307,7 +376,8 @@ void ExactModal::Step(State& state) {
     // split: integrate to the event and continue from there
     BuildPlan(theta_star * length, sub_plan_);
     SolveStep(sub_plan_, t_begin, state, false);
-    Commit(state, sub_plan_, t_begin + theta_star * length);
+    EndState(sub_plan_, state, q_trial_, v_trial_);
+    Commit(state, t_begin + theta_star * length);
     offset += theta_star * length;
     split = true;
     ++stats_.events;
@@ -330,37 +400,28 @@ void ExactModal::Step(State& state) {
   has_prev_ = !split;
 }
 
-void ExactModal::Commit(State& state, const Plan& plan, double t_end) {
-  const int last = std::max(m_, 1) - 1;
-  const NodeWeights* w = &plan.weights[static_cast<size_t>(last) * n_];
+void ExactModal::Commit(State& state, double t_end) {
+  // q_trial_, v_trial_ and yq_, yv_ hold the end state from EndState()
   double* q = state.q.data();
   double* v = state.v.data();
   double* qlo = state.q_lo.data();
   double* vlo = state.v_lo.data();
   for (int i = 0; i < n_; ++i) {
-    double dz = w[i].ezz * q[i] + w[i].ezv * v[i];
-    double dv = w[i].evz * q[i] + w[i].evv * v[i];
-    for (int l = 0; l < nodes_; ++l) {
-      dz += w[i].wz[l] * P_[l][i];
-      dv += w[i].wv[l] * P_[l][i];
-    }
     if (opt_.compensated) {
-      KahanAdd(q[i], qlo[i], dz);
-      KahanAdd(v[i], vlo[i], dv);
-    } else {
-      q[i] += dz;
-      v[i] += dv;
+      qlo[i] = yq_[i] - (q_trial_[i] - q[i]);
+      vlo[i] = yv_[i] - (v_trial_[i] - v[i]);
     }
+    q[i] = q_trial_[i];
+    v[i] = v_trial_[i];
   }
-  // the polynomial of this step, for the next step's first guess
-  for (int j = 0; j < nodes_; ++j) P_prev_[j] = P_[j];
+  // this step's polynomial, for the next step's first guess
+  cur_ ^= 1;
   if (m_ == 0) {
     zn_[0] = state.q;
     vn_[0] = state.v;
-    EvalNodeForce(t_end, 0);
-    P_[0] = P_new_[0];
+    EvalNodeForce(t_end, 0, P(0));
   } else {
-    P_[0] = P_[m_];  // p at theta = 1 starts the next step
+    std::copy(Pprev(m_), Pprev(m_) + n_, P(0));  // p at theta = 1 starts the next step
   }
 }
 
@@ -370,8 +431,7 @@ void ExactModal::AdvanceTo(State& state, int64_t n_target) {
                                                                       << ", asked for " << n_target);
   if (state.n != last_n_) Initialize(*sys_, state);  // the state was changed outside
   while (state.n < n_target) Step(state);
-  state.a = P_[0] - c_diag_.cwiseProduct(state.v) - k_diag_.cwiseProduct(state.q);
-  // (P_[0] already holds -C_off v)
+  SetAcceleration(state);
   last_n_ = state.n;
 }
 

@@ -77,9 +77,19 @@ class ExactModal final : public Integrator {
   // guesses in P_; on return node m of zn_/vn_ holds the end state increment inputs.
   // returns iterations; throws StepFailure when it does not converge.
   int SolveStep(const Plan& plan, double t_begin, const State& state, bool predict);
-  void EvalNodeForce(double t, int node);
-  void Commit(State& state, const Plan& plan, double t_end);
-  void EndState(const Plan& plan, const State& state, Vector& q, Vector& v) const;
+  template <int N>
+  int SolveStepN(const Plan& plan, double t_begin, const State& state, bool predict);
+  template <int N>
+  void EndStateN(const Plan& plan, const State& state, Vector& q, Vector& v);
+  // p at node `node` (zn_, vn_) into out (n).
+  void EvalNodeForce(double t, int node, double* out);
+  void SetAcceleration(State& state) const;
+  double* P(int node) { return bank_[cur_].data() + static_cast<size_t>(node) * n_; }
+  double* Pprev(int node) { return bank_[cur_ ^ 1].data() + static_cast<size_t>(node) * n_; }
+  // makes the end state of the last EndState() the state; t_end is its time.
+  void Commit(State& state, double t_end);
+  // end state of a solved (sub)step into q, v (and the compensated increments).
+  void EndState(const Plan& plan, const State& state, Vector& q, Vector& v);
 
   ExactModalOptions opt_;
   const SecondOrderSystem* sys_ = nullptr;
@@ -94,9 +104,13 @@ class ExactModal final : public Integrator {
   double extrap_[kMaxNodes][kMaxNodes] = {};
 
   Plan main_plan_, sub_plan_;
-  // per node: forces (n), state (n)
-  std::array<Vector, kMaxNodes> P_, P_prev_, P_new_, zn_, vn_;
-  Vector f_buf_, s_start_, s_end_, q_trial_, v_trial_;
+  // nodal forces of this step and the previous one: bank_[cur_] holds node j at
+  // [j n, (j+1) n); p_new_ the iterate's new values. zn_, vn_: nodal states (n).
+  std::vector<double> bank_[2], p_new_;
+  int cur_ = 0;
+  bool events_ = false;
+  std::array<Vector, kMaxNodes> zn_, vn_;
+  Vector f_buf_, s_start_, s_end_, s_full_end_, q_trial_, v_trial_, yq_, yv_;
   std::vector<int> sign_;
   bool has_prev_ = false;
   int64_t last_n_ = -1;
