@@ -1,2 +1,65 @@
-// placeholder entry point; replaced by the CLI.
-int main() { return 0; }
+// railquake: the command line.
+//
+//   railquake run STUDY.json --out DIR [--quiet]
+//   railquake verify roundoff --out DIR [--quick] [--quiet]
+//   railquake bench [--quick]
+//
+// exit status: 0 done, 2 bad input (nothing written), 3 a step failed (what was
+// computed is in DIR, summary.json says "failed"), 1 anything else.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "core/verify.h"
+#include "studies/study_runner.h"
+#include "verification/bench_sdof.h"
+#include "verification/roundoff_study.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"railquake: high-speed train and railway structure during an earthquake"};
+  app.set_version_flag("--version", std::string(RAILQUAKE_VERSION));
+  app.require_subcommand(1);
+
+  std::string study_file, out_dir;
+  bool quiet = false, quick = false;
+  auto* run = app.add_subcommand("run", "run a study file");
+  run->add_option("study", study_file, "study JSON file")->required();
+  run->add_option("--out", out_dir, "output folder")->required();
+  run->add_flag("--quiet", quiet, "no progress bar");
+
+  auto* verify = app.add_subcommand("verify", "verification studies with independent answers");
+  verify->require_subcommand(1);
+  auto* roundoff = verify->add_subcommand("roundoff", "seed §6.1: round-off at small dt (Fig. 7)");
+  roundoff->add_option("--out", out_dir, "output folder")->required();
+  roundoff->add_flag("--quick", quick, "a shorter matrix (dt down to 1e-6), for tests");
+  roundoff->add_flag("--quiet", quiet, "no progress bar");
+
+  auto* bench = app.add_subcommand("bench", "ns per step of every method on seed §6.1 with contact");
+  bench->add_flag("--quick", quick, "fewer steps");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  try {
+    if (*run) rq::RunStudyFile(study_file, out_dir, quiet);
+    if (*roundoff) rq::RunRoundoffStudy(out_dir, quick, quiet);
+    if (*bench) rq::RunSdofBenchmark(std::cout, quick);
+  } catch (const rq::InputError& e) {
+    std::cerr << "railquake: error: " << e.what() << "\n";
+    return 2;
+  } catch (const rq::StepFailure& e) {
+    std::cerr << "railquake: step failed: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "railquake: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

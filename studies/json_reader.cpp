@@ -1,0 +1,171 @@
+#include "studies/json_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/verify.h"
+
+namespace rq {
+namespace {
+
+std::string Show(const nlohmann::json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+}  // namespace
+
+JsonObject::JsonObject(const nlohmann::json& j, std::string source, std::string path)
+    : j_(&j), source_(std::move(source)), path_(std::move(path)) {
+  if (!j.is_object())
+    throw InputError(source_ + ": " + (path_.empty() ? "/" : path_) +
+                     ": expected an object, got " + Show(j));
+}
+
+bool JsonObject::Has(const std::string& key) const { return j_->contains(key); }
+
+void JsonObject::Fail(const std::string& key, const std::string& expected) const {
+  std::string got = j_->contains(key) ? Show(j_->at(key)) : std::string("nothing (missing)");
+  throw InputError(source_ + ": " + PathOf(key) + ": expected " + expected + ", got " + got);
+}
+
+const nlohmann::json& JsonObject::Get(const std::string& key, const char* expected) {
+  if (!j_->contains(key)) Fail(key, expected);
+  read_.insert(key);
+  return j_->at(key);
+}
+
+double JsonObject::Number(const std::string& key) {
+  const auto& v = Get(key, "a number");
+  if (!v.is_number() || !std::isfinite(v.get<double>())) Fail(key, "a number");
+  return v.get<double>();
+}
+
+double JsonObject::Number(const std::string& key, double fallback) {
+  read_.insert(key);
+  return Has(key) ? Number(key) : fallback;
+}
+
+double JsonObject::PositiveNumber(const std::string& key) {
+  const auto& v = Get(key, "a number > 0");
+  if (!v.is_number() || !(v.get<double>() > 0) || !std::isfinite(v.get<double>()))
+    Fail(key, "a number > 0");
+  return v.get<double>();
+}
+
+double JsonObject::PositiveNumber(const std::string& key, double fallback) {
+  read_.insert(key);
+  return Has(key) ? PositiveNumber(key) : fallback;
+}
+
+double JsonObject::NonNegativeNumber(const std::string& key, double fallback) {
+  read_.insert(key);
+  if (!Has(key)) return fallback;
+  const auto& v = Get(key, "a number >= 0");
+  if (!v.is_number() || !(v.get<double>() >= 0) || !std::isfinite(v.get<double>()))
+    Fail(key, "a number >= 0");
+  return v.get<double>();
+}
+
+long long JsonObject::Integer(const std::string& key, long long fallback) {
+  read_.insert(key);
+  if (!Has(key)) return fallback;
+  const auto& v = Get(key, "an integer");
+  if (!v.is_number_integer()) {
+    if (v.is_number_float()) {
+      const double d = v.get<double>();
+      if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 9e15)
+        return static_cast<long long>(d);
+    }
+    Fail(key, "an integer");
+  }
+  return v.get<long long>();
+}
+
+bool JsonObject::Bool(const std::string& key, bool fallback) {
+  read_.insert(key);
+  if (!Has(key)) return fallback;
+  const auto& v = Get(key, "true or false");
+  if (!v.is_boolean()) Fail(key, "true or false");
+  return v.get<bool>();
+}
+
+std::string JsonObject::String(const std::string& key) {
+  const auto& v = Get(key, "a string");
+  if (!v.is_string()) Fail(key, "a string");
+  return v.get<std::string>();
+}
+
+std::string JsonObject::String(const std::string& key, const std::string& fallback) {
+  read_.insert(key);
+  return Has(key) ? String(key) : fallback;
+}
+
+std::string JsonObject::Choice(const std::string& key, const std::vector<std::string>& choices) {
+  std::string expected = "one of";
+  for (size_t i = 0; i < choices.size(); ++i)
+    expected += (i ? ", \"" : " \"") + choices[i] + "\"";
+  const auto& v = Get(key, expected.c_str());
+  if (v.is_string())
+    for (const auto& c : choices)
+      if (v.get<std::string>() == c) return c;
+  Fail(key, expected);
+}
+
+std::string JsonObject::Choice(const std::string& key, const std::vector<std::string>& choices,
+                               const std::string& fallback) {
+  read_.insert(key);
+  return Has(key) ? Choice(key, choices) : fallback;
+}
+
+JsonObject JsonObject::Object(const std::string& key) {
+  const auto& v = Get(key, "an object");
+  if (!v.is_object()) Fail(key, "an object");
+  return JsonObject(v, source_, PathOf(key));
+}
+
+std::optional<JsonObject> JsonObject::OptionalObject(const std::string& key) {
+  read_.insert(key);
+  if (!Has(key)) return std::nullopt;
+  return Object(key);
+}
+
+void JsonObject::Finish() const {
+  for (auto it = j_->begin(); it != j_->end(); ++it) {
+    if (read_.count(it.key())) continue;
+    std::string known;
+    for (const auto& k : read_) known += (known.empty() ? "" : ", ") + k;
+    throw InputError(source_ + ": " + PathOf(it.key()) + ": unknown key" +
+                     (known.empty() ? std::string() : "; expected one of: " + known));
+  }
+}
+
+nlohmann::json ReadJsonFile(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // turn the byte offset into line and column
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::ostringstream os;
+    os << file << ": line " << line << ", column " << col << ": malformed JSON ("
+       << e.what() << ")";
+    throw InputError(os.str());
+  }
+}
+
+}  // namespace rq

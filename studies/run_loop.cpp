@@ -1,0 +1,43 @@
+#include "studies/run_loop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace rq {
+
+void RunOnGrid(Integrator& integrator, State& state, int64_t n_end, int64_t stride,
+               const std::function<void(const State&)>& on_sample, Progress* progress) {
+  RQ_VERIFY(stride >= 1, "stride must be >= 1");
+  const int64_t n_begin = state.n;
+  on_sample(state);
+  // progress moves at least every 2^16 steps even when samples are sparse
+  const int64_t chunk = std::min<int64_t>(stride, int64_t{1} << 16);
+  int64_t next_sample = std::min(n_end, n_begin + stride);
+  while (state.n < n_end) {
+    const int64_t target = std::min(next_sample, state.n + chunk);
+    integrator.AdvanceTo(state, target);
+    if (state.n == next_sample) {
+      on_sample(state);
+      next_sample = std::min(n_end, next_sample + stride);
+    }
+    if (progress && n_end > n_begin)
+      progress->Update(static_cast<double>(state.n - n_begin) / static_cast<double>(n_end - n_begin));
+  }
+  if (progress) progress->Done();
+}
+
+int64_t WholeSteps(double t_s, double dt_s, const std::string& what) {
+  const double ratio = t_s / dt_s;
+  const double n = std::round(ratio);
+  if (!(n >= 1) || std::fabs(ratio - n) > 1e-9 * std::max(1.0, n) || n > 9e15) {
+    std::ostringstream os;
+    os.precision(17);
+    os << what << ": expected a whole number (>= 1) of steps of " << dt_s << " s, got " << t_s
+       << " s = " << ratio << " steps";
+    throw InputError(os.str());
+  }
+  return static_cast<int64_t>(n);
+}
+
+}  // namespace rq
