@@ -72,6 +72,9 @@ def load_study(in_dir):
     traces = study.get("traces", [])
     if not isinstance(runs, list) or not isinstance(traces, list):
         raise InputError(f"{path}: 'runs' and 'traces' must be lists")
+    # adaptive runs (dt_s null) have no step to plot against: the report lists them
+    runs = [r for r in runs if not (isinstance(r, dict) and r.get("dt_s", 0) is None)]
+    study["runs"] = runs
     for i, run in enumerate(runs):
         where = f"{path}: runs[{i}]"
         for key in ("method", "case", "dt_s", "status"):

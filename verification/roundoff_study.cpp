@@ -1,0 +1,406 @@
+#include "verification/roundoff_study.h"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "studies/output_dir.h"
+#include "studies/progress.h"
+#include "studies/run_loop.h"
+#include "studies/sdof_study.h"
+
+namespace rq {
+namespace {
+
+struct MethodSpec {
+  IntegratorConfig config;
+  std::string family;
+  std::string label;  // for people
+};
+
+std::vector<MethodSpec> FixedStepMethods() {
+  std::vector<MethodSpec> m;
+  for (int degree : {1, 3}) {
+    IntegratorConfig c;
+    c.method = "exact";
+    c.exact.degree = degree;
+    m.push_back({c, "exact", "exact (m=" + std::to_string(degree) + ")"});
+  }
+  {
+    // the same scheme without the compensated state update: what Kahan summation buys
+    IntegratorConfig c;
+    c.method = "exact";
+    c.exact.degree = 1;
+    c.exact.compensated = false;
+    m.push_back({c, "exact", "exact (m=1), plain summation"});
+  }
+  for (NewmarkForm form : {NewmarkForm::kTotal, NewmarkForm::kIncremental, NewmarkForm::kAcceleration}) {
+    IntegratorConfig c;
+    c.method = "newmark";
+    c.newmark.form = form;
+    m.push_back({c, "newmark", "Newmark avg. accel., " + ToString(form) + " form"});
+  }
+  {
+    IntegratorConfig c;
+    c.method = "cvode";
+    c.cvode.fixed_step = true;
+    m.push_back({c, "cvode", "CVODE BDF, fixed step"});
+  }
+  {
+    IntegratorConfig c;
+    c.method = "ida";
+    c.ida.fixed_step = true;
+    m.push_back({c, "ida", "IDA, fixed step"});
+  }
+  return m;
+}
+
+std::vector<MethodSpec> AdaptiveMethods() {
+  std::vector<MethodSpec> m;
+  IntegratorConfig c;
+  c.method = "cvode";
+  c.cvode.rtol = 1e-10;
+  c.cvode.atol = 1e-12;
+  m.push_back({c, "cvode", "CVODE BDF adaptive (rtol 1e-10, atol 1e-12)"});
+  IntegratorConfig d;
+  d.method = "ida";
+  d.ida.rtol = 1e-10;
+  d.ida.atol = 1e-12;
+  m.push_back({d, "ida", "IDA adaptive (rtol 1e-10, atol 1e-12)"});
+  return m;
+}
+
+std::string Sci(double v, int digits = 2) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*e", digits, v);
+  return buf;
+}
+
+std::string DtName(double dt) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0e", dt);
+  return buf;
+}
+
+int RunPlotScript(const std::filesystem::path& dir, std::string* why) {
+  const std::filesystem::path script =
+      std::filesystem::path(RAILQUAKE_SOURCE_DIR) / "scripts" / "plot_roundoff.py";
+  if (!std::filesystem::exists(script)) {
+    *why = "plot script not found at " + script.string();
+    return -1;
+  }
+  std::string python;
+  if (const char* env = std::getenv("RAILQUAKE_PYTHON")) python = env;
+  else if (std::filesystem::exists("/usr/bin/python3")) python = "/usr/bin/python3";
+  else python = "python3";
+  const std::string cmd = "'" + python + "' '" + script.string() + "' --in '" + dir.string() +
+                          "' > '" + (dir / "plot.log").string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) *why = "the plot script failed (see plot.log; matplotlib missing?)";
+  return rc;
+}
+
+}  // namespace
+
+RoundoffRun RunRoundoffCase(const SdofProblem& problem, const IntegratorConfig& config,
+                            const std::string& family, const RoundoffRunOptions& opt,
+                            std::vector<std::array<double, 3>>* trace) {
+  RoundoffRun run;
+  run.method = config.Label();
+  run.family = family;
+  run.case_name = problem.contact ? "contact" : "free";
+  run.dt_s = config.fixed_grid() ? config.dt_s : 0.0;
+  run.horizon_s = opt.horizon_s;
+
+  const SecondOrderSystem sys = BuildSdofSystem(problem);
+  const SdofReference ref(problem, opt.horizon_s);
+  const bool fixed = config.fixed_grid();
+  const double grid = fixed ? config.dt_s : opt.sample_every_s;
+  const int64_t n_end = WholeSteps(opt.horizon_s, grid, "horizon_s");
+  const int64_t stride =
+      fixed ? std::max<int64_t>(1, std::llround(opt.sample_every_s / config.dt_s)) : 1;
+  State state = MakeState(1, 0.0, grid);
+  state.q[0] = problem.x0_m;
+  state.v[0] = problem.v0_m_s;
+  auto integrator = MakeIntegrator(config);
+  double max_err = 0;
+  auto on_sample = [&](const State& s) {
+    const double t = s.time();
+    const double xr = ref.x(t);
+    const double err = std::fabs(s.q[0] - xr);
+    if (!(err <= max_err)) max_err = std::isfinite(err) ? std::max(max_err, err) : INFINITY;
+    if (trace) trace->push_back({t, s.q[0], xr});
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    integrator->Initialize(sys, state);
+    RunOnGrid(*integrator, state, n_end, stride, on_sample, nullptr);
+  } catch (const StepFailure& e) {
+    run.ok = false;
+    run.message = e.what();
+  }
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.max_abs_error_m = max_err;
+  if (run.ok && !std::isfinite(max_err)) {
+    run.ok = false;
+    run.message = "the solution is not finite";
+  }
+  const auto& st = integrator->stats();
+  run.steps = st.steps;
+  run.iterations = st.iterations;
+  run.force_evals = st.force_evals;
+  run.events = st.events;
+  return run;
+}
+
+void RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet) {
+  OutputStage stage(out_dir);
+  const std::vector<double> dts = quick ? std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5}
+                                        : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5,
+                                                              1e-6, 1e-7, 1e-8};
+  const double horizon = 1.0;
+  // the SUNDIALS solvers cost about a microsecond a step: their fixed-step runs stop
+  // after this many steps (the horizon is then shorter, and says so)
+  const double sundials_max_steps = quick ? 2e4 : 2e5;
+  const std::vector<double> trace_dts = {1e-6, 1e-8};
+
+  nlohmann::json out;
+  const SdofProblem seed_contact = SeedSdofProblem(true);
+  out["problem"] = {{"omega_rad_s", seed_contact.omega_rad_s},
+                    {"damping_ratio", seed_contact.damping_ratio},
+                    {"gravity_N", seed_contact.gravity_N},
+                    {"contact_stiffness_N_per_m", seed_contact.stiffness_N_per_m},
+                    {"gap_m", seed_contact.gap_m},
+                    {"x0_m", seed_contact.x0_m},
+                    {"v0_m_s", seed_contact.v0_m_s}};
+  out["horizon_s"] = horizon;
+  out["sample_every_s"] = 1e-3;
+  out["runs"] = nlohmann::json::array();
+  out["traces"] = nlohmann::json::array();
+  std::vector<RoundoffRun> runs;
+  std::map<std::string, std::string> labels;
+
+  const auto methods = FixedStepMethods();
+  const auto adaptive = AdaptiveMethods();
+  const size_t total = 2 * (dts.size() * methods.size() + adaptive.size());
+  size_t done = 0;
+  Progress progress("verify roundoff", !quiet);
+
+  for (bool contact : {true, false}) {
+    const SdofProblem problem = SeedSdofProblem(contact);
+    auto record = [&](const MethodSpec& spec, IntegratorConfig cfg, RoundoffRunOptions opt,
+                      bool trace_it) {
+      std::vector<std::array<double, 3>> trace;
+      RoundoffRun r = RunRoundoffCase(problem, cfg, spec.family, opt, trace_it ? &trace : nullptr);
+      r.label = spec.label;
+      labels[r.method] = spec.label;
+      if (trace_it) {
+        const std::string file =
+            "trace_" + r.case_name + "_" + r.method + "_" + DtName(cfg.dt_s) + ".csv";
+        FILE* f = std::fopen(stage.File(file).c_str(), "w");
+        if (!f) throw std::runtime_error("cannot write " + stage.File(file).string());
+        std::fprintf(f, "t,x,x_ref\n");
+        for (const auto& row : trace) std::fprintf(f, "%.17g,%.17g,%.17g\n", row[0], row[1], row[2]);
+        std::fclose(f);
+        out["traces"].push_back(
+            {{"case", r.case_name}, {"dt_s", cfg.dt_s}, {"method", r.method}, {"file", file}});
+      }
+      runs.push_back(r);
+      ++done;
+      progress.Update(static_cast<double>(done) / static_cast<double>(total));
+    };
+    for (double dt : dts) {
+      for (const auto& spec : methods) {
+        IntegratorConfig cfg = spec.config;
+        cfg.dt_s = dt;
+        RoundoffRunOptions opt;
+        opt.horizon_s = horizon;
+        if (spec.family == "cvode" || spec.family == "ida")
+          opt.horizon_s = std::min(horizon, sundials_max_steps * dt);
+        opt.sample_every_s = std::min(1e-3, opt.horizon_s / 100.0);
+        opt.sample_every_s = std::max(opt.sample_every_s, dt);
+        bool trace_it = false;
+        for (double tdt : trace_dts)
+          if (dt == tdt && (cfg.Label() == "exact-m1" || cfg.Label() == "newmark-total"))
+            trace_it = true;
+        record(spec, cfg, opt, trace_it);
+      }
+    }
+    for (const auto& spec : adaptive) {
+      RoundoffRunOptions opt;
+      opt.horizon_s = horizon;
+      record(spec, spec.config, opt, false);
+    }
+  }
+  progress.Done();
+
+  for (const auto& r : runs) {
+    nlohmann::json j = {{"method", r.method},       {"label", r.label},
+                        {"family", r.family},       {"case", r.case_name},
+                        {"horizon_s", r.horizon_s}, {"status", r.ok ? "ok" : "failed"},
+                        {"message", r.message},     {"steps", r.steps},
+                        {"iterations", r.iterations}, {"force_evaluations", r.force_evals},
+                        {"events_located", r.events}, {"wall_s", r.wall_s}};
+    j["dt_s"] = r.dt_s > 0 ? nlohmann::json(r.dt_s) : nlohmann::json(nullptr);
+    j["max_abs_error_m"] = std::isfinite(r.max_abs_error_m) ? nlohmann::json(r.max_abs_error_m)
+                                                              : nlohmann::json(nullptr);
+    out["runs"].push_back(j);
+  }
+
+  // the report in words and tables
+  std::ostringstream md;
+  md << "# Round-off study: seed §6.1 (Fig. 7)\n\n"
+     << "Unit mass, omega = 2 pi/10 rad/s, damping ratio h = 0.1, gravity force g = 9.8 N, "
+        "contact spring K = 5e3 N/m beyond the gap G = 0.03 m, starting at rest. "
+        "Reference: the piecewise closed-form solution (each phase a linear SDOF under a "
+        "constant load, switching times by root-finding on the analytic solution, in long "
+        "double; `verification/sdof_reference.h`). Error = max |x - x_ref| over samples every "
+        "1 ms (every step where dt > 1 ms) on [0, horizon].\n\n"
+     << "Horizon: " << horizon << " s for the exact and Newmark runs; the fixed-step SUNDIALS "
+     << "runs stop after " << sundials_max_steps << " steps (horizon = min(1 s, "
+     << sundials_max_steps << " dt)), as the 'horizon' column says.\n\n";
+  for (const std::string case_name : {"contact", "free"}) {
+    md << "## " << (case_name == "contact" ? "With the contact force H" : "Without the contact force")
+       << "\n\n| method | horizon at smallest dt |";
+    for (double dt : dts) md << " dt = " << DtName(dt) << " |";
+    md << "\n|---|---|";
+    for (size_t i = 0; i < dts.size(); ++i) md << "---|";
+    md << "\n";
+    for (const auto& spec : methods) {
+      IntegratorConfig cfg = spec.config;
+      const std::string label = cfg.Label();
+      double h_small = 0;
+      std::ostringstream row;
+      for (double dt : dts)
+        for (const auto& r : runs)
+          if (r.case_name == case_name && r.method == label && r.dt_s == dt) {
+            row << " " << (r.ok ? Sci(r.max_abs_error_m) : std::string("failed")) << " |";
+            h_small = r.horizon_s;
+          }
+      md << "| " << spec.label << " (`" << label << "`) | " << h_small << " s |" << row.str() << "\n";
+    }
+    md << "\n";
+    for (const auto& r : runs)
+      if (r.case_name == case_name && r.dt_s == 0)
+        md << "- " << r.label << ": max error " << (r.ok ? Sci(r.max_abs_error_m) : "failed")
+           << " over " << r.horizon_s << " s in " << r.steps << " steps.\n";
+    md << "\n";
+  }
+
+  // what was measured, in words, derived from the numbers above
+  md << "## What was measured\n\n";
+  for (const std::string case_name : {"contact", "free"}) {
+    for (const auto& spec : methods) {
+      const std::string label = IntegratorConfig(spec.config).Label();
+      std::vector<const RoundoffRun*> rs;
+      for (const auto& r : runs)
+        if (r.case_name == case_name && r.method == label && r.dt_s > 0) rs.push_back(&r);
+      if (rs.empty()) continue;
+      const RoundoffRun* best = nullptr;
+      for (const auto* r : rs)
+        if (r->ok && (!best || r->max_abs_error_m < best->max_abs_error_m)) best = r;
+      const RoundoffRun* last = rs.back();
+      md << "- " << case_name << ", " << spec.label << ": ";
+      if (!best) {
+        md << "failed at every dt (" << rs.front()->message << ").\n";
+        continue;
+      }
+      md << "smallest error " << Sci(best->max_abs_error_m) << " at dt = " << DtName(best->dt_s);
+      if (last->ok && last != best && last->max_abs_error_m > 10 * best->max_abs_error_m)
+        md << "; at dt = " << DtName(last->dt_s) << " the error is " << Sci(last->max_abs_error_m)
+           << ", " << Sci(last->max_abs_error_m / std::max(best->max_abs_error_m, 1e-300), 1)
+           << " times larger: round-off grows as dt shrinks";
+      else if (last->ok)
+        md << "; at the smallest dt = " << DtName(last->dt_s) << " it is " << Sci(last->max_abs_error_m)
+           << " (no growth by round-off beyond 10x)";
+      else
+        md << "; at dt = " << DtName(last->dt_s) << " it failed: " << last->message;
+      // observed order between the first two neighbouring dts whose errors are clear of
+      // round-off (> 1e-13 m, a hundred times the double spacing of x at 5 m)
+      bool order_shown = false;
+      for (size_t i = 0; i + 1 < rs.size() && !order_shown; ++i) {
+        const RoundoffRun* a = rs[i];
+        const RoundoffRun* b = rs[i + 1];
+        if (!a->ok || !b->ok || a->max_abs_error_m <= 1e-13 || b->max_abs_error_m <= 1e-13) continue;
+        const double p = std::log10(a->max_abs_error_m / b->max_abs_error_m) /
+                         std::log10(a->dt_s / b->dt_s);
+        md << "; observed order between dt = " << DtName(a->dt_s) << " and " << DtName(b->dt_s)
+           << ": " << Sci(p, 1);
+        order_shown = true;
+      }
+      if (!order_shown) md << "; every error is at round-off level (<= 1e-13 m): no order to observe";
+      md << ".\n";
+    }
+  }
+  // the acceptance figures of the foundation issue, checked on the numbers above
+  auto worst = [&](const std::string& method, const std::string& case_name, double dt_min,
+                   double dt_max, int* count) {
+    double w = 0;
+    *count = 0;
+    for (const auto& r : runs)
+      if (r.method == method && r.case_name == case_name && r.dt_s >= dt_min * 0.999 &&
+          r.dt_s <= dt_max * 1.001) {
+        w = std::max(w, r.ok ? r.max_abs_error_m : INFINITY);
+        ++*count;
+      }
+    return w;
+  };
+  md << "\n## Checks\n\n";
+  for (const std::string method : {"exact-m1", "exact-m3"}) {
+    int n_free = 0, n_contact = 0;
+    const double w_free = worst(method, "free", 1e-8, 1e-3, &n_free);
+    const double w_contact = worst(method, "contact", 1e-8, 1e-6, &n_contact);
+    md << "- `" << method << "` without contact, dt 1e-3 ... 1e-8 (" << n_free
+       << " runs): worst error " << Sci(w_free) << " m, "
+       << (n_free == 0 ? "not run" : (w_free <= 1e-10 ? "within 1e-10 m: PASS" : "above 1e-10 m: FAIL"))
+       << ".\n";
+    md << "- `" << method << "` with contact, dt 1e-6 ... 1e-8 (" << n_contact
+       << " runs): worst error " << Sci(w_contact) << " m, "
+       << (n_contact == 0 ? "not run (quick mode stops at 1e-5)"
+                          : (w_contact <= 1e-9 ? "within 1e-9 m: PASS" : "above 1e-9 m: FAIL"))
+       << ".\n";
+  }
+  md << "\n## Against the paper\n\n"
+     << "The seed (§6.1) says the exact scheme gives the exact solution at dt = 1e-6 and 1e-8, "
+        "and that Newmark fails by round-off at both steps, with and without H. Measured here:\n\n";
+  for (const std::string case_name : {"contact", "free"}) {
+    for (const std::string method : {"newmark-total", "newmark-incremental", "newmark-acceleration"}) {
+      double best = INFINITY, e6 = NAN, e8 = NAN;
+      for (const auto& r : runs) {
+        if (r.method != method || r.case_name != case_name || !r.ok) continue;
+        best = std::min(best, r.max_abs_error_m);
+        if (r.dt_s == 1e-6) e6 = r.max_abs_error_m;
+        if (r.dt_s == 1e-8) e8 = r.max_abs_error_m;
+      }
+      if (!std::isfinite(best)) continue;
+      md << "- " << case_name << ", `" << method << "`: best error " << Sci(best) << " m";
+      for (auto [dt, e] : {std::pair{1e-6, e6}, std::pair{1e-8, e8}}) {
+        if (std::isnan(e)) continue;
+        md << "; at dt = " << DtName(dt) << ": " << Sci(e) << " m ("
+           << (e > 100 * best ? "fails by round-off, as the paper says"
+                              : "does not fail there, unlike the paper's claim")
+           << ")";
+      }
+      md << ".\n";
+    }
+  }
+  md << "\n"
+     << "![Fig. 7](fig7_displacement.png)\n\n![error vs dt](error_vs_dt.png)\n";
+
+  WriteTextFile(stage.File("roundoff.json"), out.dump(2) + "\n");
+  WriteTextFile(stage.File("roundoff.md"), md.str());
+  std::string why;
+  if (RunPlotScript(stage.stage(), &why) != 0)
+    std::cerr << "railquake: warning: figures not made: " << why << "\n";
+  stage.Commit();
+  if (!quiet) std::cerr << "railquake: roundoff report -> " << out_dir << "/roundoff.md\n";
+}
+
+}  // namespace rq
