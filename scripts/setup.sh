@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# scripts/setup.sh: install the Debian packages railquake needs (only those missing)
+# and build it (Release) in build/. Idempotent: a second run installs nothing and
+# rebuilds only what changed. Usage: scripts/setup.sh [extra cmake -D options]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(build-essential cmake pkg-config libsundials-dev libeigen3-dev libnlopt-cxx-dev
+          nlohmann-json3-dev libgtest-dev libcli11-dev libspectra-dev python3 python3-matplotlib)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" > build.log 2>&1 || { cat build.log; exit 1; }
+cmake --build build -j"$jobs" >> build.log 2>&1 || { tail -50 build.log; exit 1; }
+echo "setup: built build/railquake"

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# scripts/test.sh: set up, then run the whole test suite twice: the Release build and
+# an AddressSanitizer + UndefinedBehaviorSanitizer build (build-asan/). Both must pass.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh -DRAILQUAKE_WERROR=ON
+jobs=$(nproc 2>/dev/null || echo 2)
+
+echo "== tests (Release)"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+echo "== tests (ASan + UBSan)"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRAILQUAKE_SANITIZE=ON \
+      -DRAILQUAKE_WERROR=ON > build-asan.log 2>&1 || { cat build-asan.log; exit 1; }
+cmake --build build-asan -j"$jobs" >> build-asan.log 2>&1 || { tail -50 build-asan.log; exit 1; }
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$jobs"
