@@ -191,6 +191,18 @@ int ExactModal::SolveStep(const Plan& plan, double t_begin, const State& state, 
   }
 }
 
+// the closed-form increment of mode i over a (sub)step (modal_transfer.h eq. 2).
+template <int N>
+inline void ExactModal::Increment(const NodeWeights& w, double q0, double v0,
+                                  const double* const* p, int i, double& dz, double& dv) {
+  dz = w.ezz * q0 + w.ezv * v0;
+  dv = w.evz * q0 + w.evv * v0;
+  for (int l = 0; l < N; ++l) {
+    dz += w.wz[l] * p[l][i];
+    dv += w.wv[l] * p[l][i];
+  }
+}
+
 template <int N>
 int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state, bool predict) {
   if (predict && has_prev_) {
@@ -218,12 +230,8 @@ int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state,
       double* zq = zn_[j].data();
       double* zv = vn_[j].data();
       for (int i = 0; i < n_; ++i) {
-        double dz = w[i].ezz * q0[i] + w[i].ezv * v0[i];
-        double dv = w[i].evz * q0[i] + w[i].evv * v0[i];
-        for (int l = 0; l < N; ++l) {
-          dz += w[i].wz[l] * p[l][i];
-          dv += w[i].wv[l] * p[l][i];
-        }
+        double dz, dv;
+        Increment<N>(w[i], q0[i], v0[i], p, i, dz, dv);
         zq[i] = q0[i] + dz;
         zv[i] = v0[i] + dv;
       }
@@ -279,12 +287,8 @@ void ExactModal::EndStateN(const Plan& plan, const State& state, Vector& q, Vect
   const double* vlo = state.v_lo.data();
   const bool comp = opt_.compensated;
   for (int i = 0; i < n_; ++i) {
-    double dz = w[i].ezz * q0[i] + w[i].ezv * v0[i];
-    double dv = w[i].evz * q0[i] + w[i].evv * v0[i];
-    for (int l = 0; l < N; ++l) {
-      dz += w[i].wz[l] * p[l][i];
-      dv += w[i].wv[l] * p[l][i];
-    }
+    double dz, dv;
+    Increment<N>(w[i], q0[i], v0[i], p, i, dz, dv);
     // compensated: y = increment + carried low part; Commit keeps what y loses in q + y
     const double yq = comp ? dz + qlo[i] : dz;
     const double yv = comp ? dv + vlo[i] : dv;

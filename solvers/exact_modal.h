@@ -78,6 +78,9 @@ class ExactModal final : public Integrator {
   // returns iterations; throws StepFailure when it does not converge.
   int SolveStep(const Plan& plan, double t_begin, const State& state, bool predict);
   template <int N>
+  static void Increment(const NodeWeights& w, double q0, double v0, const double* const* p,
+                        int i, double& dz, double& dv);
+  template <int N>
   int SolveStepN(const Plan& plan, double t_begin, const State& state, bool predict);
   template <int N>
   void EndStateN(const Plan& plan, const State& state, Vector& q, Vector& v);

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -183,6 +184,34 @@ TEST_F(CliTest, AFailedStepKeepsWhatWasComputed) {
   std::string header;
   std::getline(csv, header);
   EXPECT_EQ(header, "t,x,v,a");
+}
+
+TEST_F(CliTest, VerifyRoundoffQuickWritesTheReport) {
+  const fs::path out = dir_ / "ro";
+  const Result r = RunCli("verify roundoff --quick --quiet --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "roundoff.md"));
+  nlohmann::json j;
+  std::ifstream(out / "roundoff.json") >> j;
+  int checked = 0;
+  for (const auto& run : j["runs"]) {
+    if (run["method"] != "exact-m1" || run["dt_s"].is_null()) continue;
+    // the errors are measured against the closed-form reference: free fall is exact to
+    // round-off (x ~ 5 m: a few ulps); with contact, m = 1 is second order with the
+    // onsets located: 3.9e-3 m at dt = 1e-2 falls by 100 per decade (bound: twice that)
+    const double dt = run["dt_s"], err = run["max_abs_error_m"];
+    if (run["case"] == "free") {
+      EXPECT_LE(err, 1e-13) << dt;
+    } else {
+      EXPECT_LE(err, 2 * 3.9e-3 * (dt / 1e-2) * (dt / 1e-2)) << dt;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 8);
+  if (fs::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+    EXPECT_TRUE(fs::exists(out / "fig7_displacement.png"));
+    EXPECT_TRUE(fs::exists(out / "error_vs_dt.png"));
+  }
 }
 
 }  // namespace

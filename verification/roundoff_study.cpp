@@ -322,20 +322,23 @@ void RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet) {
            << " (no growth by round-off beyond 10x)";
       else
         md << "; at dt = " << DtName(last->dt_s) << " it failed: " << last->message;
-      // observed order between the first two neighbouring dts whose errors are clear of
-      // round-off (> 1e-13 m, a hundred times the double spacing of x at 5 m)
-      bool order_shown = false;
-      for (size_t i = 0; i + 1 < rs.size() && !order_shown; ++i) {
-        const RoundoffRun* a = rs[i];
-        const RoundoffRun* b = rs[i + 1];
-        if (!a->ok || !b->ok || a->max_abs_error_m <= 1e-13 || b->max_abs_error_m <= 1e-13) continue;
-        const double p = std::log10(a->max_abs_error_m / b->max_abs_error_m) /
-                         std::log10(a->dt_s / b->dt_s);
-        md << "; observed order between dt = " << DtName(a->dt_s) << " and " << DtName(b->dt_s)
+      // observed order between the two largest steps (the truncation regime), when both
+      // errors are clear of round-off (> 1e-13 m, a hundred ulps of x at 5 m)
+      const RoundoffRun* r0 = nullptr;
+      const RoundoffRun* r1 = nullptr;
+      for (size_t i = 0; i + 1 < rs.size() && !r0; ++i)
+        if (rs[i]->ok && rs[i + 1]->ok) {
+          r0 = rs[i];
+          r1 = rs[i + 1];
+        }
+      if (r0 && r0->max_abs_error_m > 1e-13 && r1->max_abs_error_m > 1e-13) {
+        const double p = std::log10(r0->max_abs_error_m / r1->max_abs_error_m) /
+                         std::log10(r0->dt_s / r1->dt_s);
+        md << "; observed order between dt = " << DtName(r0->dt_s) << " and " << DtName(r1->dt_s)
            << ": " << Sci(p, 1);
-        order_shown = true;
+      } else if (r0) {
+        md << "; already at round-off level at the largest steps (<= 1e-13 m): no order to observe";
       }
-      if (!order_shown) md << "; every error is at round-off level (<= 1e-13 m): no order to observe";
       md << ".\n";
     }
   }
@@ -367,6 +370,14 @@ void RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet) {
                           : (w_contact <= 1e-9 ? "within 1e-9 m: PASS" : "above 1e-9 m: FAIL"))
        << ".\n";
   }
+  double peak_contact = 0, peak_free = 0;
+  {
+    const SdofReference rc(SeedSdofProblem(true), horizon), rf(SeedSdofProblem(false), horizon);
+    for (int k = 0; k <= 10000; ++k) {
+      peak_contact = std::max(peak_contact, std::fabs(rc.x(k * horizon / 10000)));
+      peak_free = std::max(peak_free, std::fabs(rf.x(k * horizon / 10000)));
+    }
+  }
   md << "\n## Against the paper\n\n"
      << "The seed (§6.1) says the exact scheme gives the exact solution at dt = 1e-6 and 1e-8, "
         "and that Newmark fails by round-off at both steps, with and without H. Measured here:\n\n";
@@ -380,13 +391,21 @@ void RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet) {
         if (r.dt_s == 1e-8) e8 = r.max_abs_error_m;
       }
       if (!std::isfinite(best)) continue;
+      // "fails" as the paper's figure would show it: an error of more than 0.1 % of the
+      // peak displacement, with round-off (not truncation) as its cause, i.e. more than
+      // 100 times the method's own best error at a larger step
+      const double peak = case_name == "contact" ? peak_contact : peak_free;
       md << "- " << case_name << ", `" << method << "`: best error " << Sci(best) << " m";
       for (auto [dt, e] : {std::pair{1e-6, e6}, std::pair{1e-8, e8}}) {
         if (std::isnan(e)) continue;
-        md << "; at dt = " << DtName(dt) << ": " << Sci(e) << " m ("
-           << (e > 100 * best ? "fails by round-off, as the paper says"
-                              : "does not fail there, unlike the paper's claim")
-           << ")";
+        md << "; at dt = " << DtName(dt) << ": " << Sci(e) << " m = " << Sci(100 * e / peak, 1)
+           << " % of the peak, ";
+        if (e > 100 * best && e > 1e-3 * peak)
+          md << "fails by round-off, as the paper says";
+        else if (e > 100 * best)
+          md << "round-off grows (" << Sci(e / best, 1) << " x its best) but stays below 0.1 % of the peak: not a visible failure";
+        else
+          md << "does not fail, unlike the paper's claim";
       }
       md << ".\n";
     }
