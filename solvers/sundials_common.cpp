@@ -1,7 +1,10 @@
 #include "solvers/sundials_common.h"
 
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -46,6 +49,12 @@ void ErrorLog::Handler(int error_code, const char* module, const char* function,
                        (msg != nullptr ? msg : "");
   } catch (...) {
   }
+}
+
+void CheckCall(const SolverNames& names, int flag, const char* call, const ErrorLog& log) {
+  if (flag < 0)
+    throw InternalError(std::string(names.id) + ": " + call + " returned " + names.FlagName(flag) +
+                        (log.last_error().empty() ? "" : ": " + log.last_error()));
 }
 
 void MassSolver::Factor(const SecondOrderSystem& sys) {
@@ -133,6 +142,17 @@ SparseMatrix MassSolver::Solve(const SparseMatrix& b) const {
   return b;
 }
 
+void EvalAcceleration(const SecondOrderSystem& sys, const MassSolver& mass, double t,
+                      const Vector& q, const Vector& v, Vector& f, Vector& rhs, Vector& acc,
+                      int64_t& force_evals) {
+  sys.Force(t, q, v, f);
+  ++force_evals;
+  rhs = f;
+  rhs.noalias() -= sys.damping() * v;
+  rhs.noalias() -= sys.stiffness() * q;
+  mass.Solve(rhs, acc);
+}
+
 std::string Num(double x) {
   std::ostringstream os;
   os.precision(10);
@@ -156,8 +176,7 @@ void CheckSetup(const std::string& solver, const CommonOptions& o, const SecondO
   if (state.q.size() != n || state.v.size() != n)
     bad("state.q and state.v must have " + std::to_string(n) + " entries, got " +
         std::to_string(state.q.size()) + " and " + std::to_string(state.v.size()));
-  if (!(state.h > 0.0) || !std::isfinite(state.h))
-    bad("state.h must be a positive grid step in s, got " + Num(state.h));
+  CheckGridStep(solver, state.h);
   if (o.sparse && !sys.HasForceJacobian()) {
     std::string missing;
     for (const auto& term : sys.force_terms())
@@ -167,12 +186,26 @@ void CheckSetup(const std::string& solver, const CommonOptions& o, const SecondO
   }
 }
 
+void CheckGridStep(const std::string& solver, double h) {
+  if (!(h > 0.0) || !std::isfinite(h))
+    throw InputError(solver + ": state.h must be a positive grid step in s, got " + Num(h));
+}
+
 void LoadState(const State& state, int n, double* y) {
   Eigen::Map<Vector> q(y, n), v(y + n, n);
   q = state.q;
   v = state.v;
   if (state.q_lo.size() == n) q += state.q_lo;
   if (state.v_lo.size() == n) v += state.v_lo;
+}
+
+void StoreGridPoint(int64_t k, const Vector& q, const Vector& v, const Vector& a, State& state) {
+  state.q = q;
+  state.v = v;
+  state.a = a;
+  state.q_lo.resize(0);
+  state.v_lo.resize(0);
+  state.n = k;
 }
 
 void LastPoint::Record(const State& state) {
@@ -188,6 +221,51 @@ bool LastPoint::Matches(const State& state) const {
   return valid_ && state.n == n_ && state.t0 == t0_ && state.h == h_ &&
          state.q.size() == q_.size() && state.v.size() == v_.size() && state.q_lo.size() == 0 &&
          state.v_lo.size() == 0 && state.q == q_ && state.v == v_;
+}
+
+void FixedStepWeights(N_Vector y, N_Vector w, double rtol, double atol) {
+  const sunindextype len = N_VGetLength(y);
+  const double* yd = N_VGetArrayPointer(y);
+  double* wd = N_VGetArrayPointer(w);
+  for (sunindextype i = 0; i < len; ++i)
+    wd[i] = kFixedStepWeightScale / (rtol * std::abs(yd[i]) + atol);
+}
+
+void CheckStepHeld(const SolverNames& names, double h, double tout, int64_t k, long steps,
+                   double hlast) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  if (steps != 1 ||
+      std::abs(hlast - h) > kStepHoldTolerance * h + kStepHoldUlps * kEps * std::abs(tout)) {
+    std::ostringstream os;
+    os << names.title << " could not hold the fixed step h=" << Num(h) << " at t=" << Num(tout)
+       << ": it took " << steps << " internal steps to reach grid step " << k
+       << ", the last of size " << Num(hlast) << " s";
+    throw StepFailure(os.str(), tout, k);
+  }
+}
+
+void ThrowSolveFailure(const SolverNames& names, int flag, const ErrorLog& log, bool fixed_step,
+                       double h, double tcur, int64_t k, double tout, int64_t from) {
+  std::ostringstream os;
+  if (fixed_step)
+    os << names.title << " could not hold the fixed step h=" << Num(h) << " at t=" << Num(tcur)
+       << ": ";
+  else
+    os << names.id << " failed at t=" << Num(tcur) << " s: ";
+  os << names.FlagName(flag) << " while advancing to grid step " << k << " (t=" << Num(tout)
+     << " s); state left at grid step " << from;
+  if (!log.last_error().empty()) os << ": " << log.last_error();
+  throw StepFailure(os.str(), tcur, k);
+}
+
+IntegratorStats AddStats(IntegratorStats base, long steps, long iterations, long jacobian_evals,
+                         long rejected, int64_t force_evals) {
+  base.steps += steps;
+  base.iterations += iterations;
+  base.jacobian_evals += jacobian_evals;
+  base.rejected += rejected;
+  base.force_evals = force_evals;
+  return base;
 }
 
 void DifferenceJacobian::Resize(int n) {
@@ -224,6 +302,35 @@ void DifferenceJacobian::Evaluate(const SecondOrderSystem& sys, double t, const 
   };
   columns(q, true, dfdq);
   columns(v, false, dfdv);
+}
+
+NonlinearSolverPtr MakeNewton(N_Vector y, SUNContext ctx) {
+  NonlinearSolverPtr nls(SUNNonlinSol_Newton(y, ctx));
+  if (!nls) throw InternalError("SUNNonlinSol_Newton failed");
+  return nls;
+}
+
+void MakeLinearSolver(bool sparse, const SecondOrderSystem& sys, sunindextype nn, N_Vector y,
+                      SUNContext ctx, MatrixPtr& a, LinearSolverPtr& ls) {
+  if (sparse) {
+    const sunindextype nnz_guess =
+        2 * nn + sys.stiffness().nonZeros() + sys.damping().nonZeros() + sys.mass().nonZeros();
+    a.reset(SUNSparseMatrix(nn, nn, nnz_guess, CSC_MAT, ctx));
+    if (!a) throw InternalError("SUNSparseMatrix failed");
+    ls.reset(SUNLinSol_KLU(y, a.get(), ctx));
+    if (!ls) throw InternalError("SUNLinSol_KLU failed");
+  } else {
+    a.reset(SUNDenseMatrix(nn, nn, ctx));
+    if (!a) throw InternalError("SUNDenseMatrix failed");
+    ls.reset(SUNLinSol_Dense(y, a.get(), ctx));
+    if (!ls) throw InternalError("SUNLinSol_Dense failed");
+  }
+}
+
+void AddBlock(const SparseMatrix& b, int row0, int col0, double scale, Triplets& t) {
+  for (int c = 0; c < b.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(b, c); it; ++it)
+      t.emplace_back(row0 + it.row(), col0 + it.col(), scale * it.value());
 }
 
 void WriteDense(const SparseMatrix& j, SUNMatrix a) {
@@ -297,6 +404,19 @@ bool GrowingPattern::Write(const SparseMatrix& j, SUNMatrix a) {
   }
   col_ptr[n] = k;
   return grew;
+}
+
+void WriteJacobian(const SolverNames& names, bool sparse, const SparseMatrix& jac, SUNMatrix a,
+                   GrowingPattern& pattern, SUNLinearSolver ls) {
+  if (!sparse) {
+    WriteDense(jac, a);
+    return;
+  }
+  if (pattern.Write(jac, a)) {
+    // new structural entries (a contact closed): KLU redoes its symbolic analysis
+    if (SUNLinSol_KLUReInit(ls, a, SUNSparseMatrix_NNZ(a), SUNKLU_REINIT_PARTIAL) != 0)
+      throw InternalError(std::string(names.id) + ": SUNLinSol_KLUReInit failed");
+  }
 }
 
 }  // namespace rq::sundials

@@ -1,7 +1,9 @@
 // solvers/sundials_common.h: what the CVODE and IDA adapters share: ownership of
 // SUNDIALS objects (RAII), return-flag names, the guard that keeps C++ exceptions out
 // of SUNDIALS' C frames, SUNDIALS' own error messages, the constant mass-matrix solve
-// M x = b, and the copy of an Eigen Jacobian into a SUNDIALS dense or CSC matrix.
+// M x = b and the acceleration of eq. (1), the linear solvers and the copy of an Eigen
+// Jacobian into a SUNDIALS dense or CSC matrix, the fixed-step mode's error weights and
+// hold check, the failure messages, and the stepping from grid point to grid point.
 //
 // this header is private to solvers/sundials_*.cpp: the public headers (cvode, ida)
 // include no SUNDIALS header.
@@ -15,6 +17,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
+#include <cstdint>
 #include <exception>
 #include <memory>
 #include <string>
@@ -22,6 +25,7 @@
 
 #include "core/second_order_system.h"
 #include "core/verify.h"
+#include "solvers/integrator.h"
 
 namespace rq::sundials {
 
@@ -69,6 +73,14 @@ inline Eigen::Map<Vector> View(N_Vector v) {
 // this frees it.
 std::string TakeFlagName(char* malloced_name);
 
+// how an adapter is named in its messages.
+struct SolverNames {
+  const char* id;     // "cvode", "ida": InputError, InternalError, adaptive-mode failures
+  const char* title;  // "CVODE", "IDA": fixed-step failures
+  char* (*flag_name)(long int);  // CVodeGetReturnFlagName, IDAGetReturnFlagName
+  std::string FlagName(int flag) const { return TakeFlagName(flag_name(flag)); }
+};
+
 // keeps C++ exceptions out of SUNDIALS' C frames. a callback runs its body through
 // Run(): on an exception the first one is stored and -1 (unrecoverable) goes back to
 // SUNDIALS; once one is stored every later callback fails at once. after the solver
@@ -114,6 +126,10 @@ class ErrorLog {
   long warnings_ = 0;
 };
 
+// throws InternalError "<id>: <call> returned <flag name>[: <SUNDIALS' last error>]"
+// when flag (the return of a SUNDIALS call) is negative.
+void CheckCall(const SolverNames& names, int flag, const char* call, const ErrorLog& log);
+
 // M x = b for the constant mass matrix (n x n), factored once: identity (modal form),
 // diagonal, sparse LDL^T, or sparse LU where LDL^T fails.
 class MassSolver {
@@ -134,6 +150,12 @@ class MassSolver {
   mutable Vector work_;  // (n) for the LDL^T solve
 };
 
+// acc (n) = M^-1 (f(t, q, v) - C v - K q), the acceleration of eq. (1), with f and
+// rhs (n) as preallocated workspace; the evaluation of f is counted in force_evals.
+void EvalAcceleration(const SecondOrderSystem& sys, const MassSolver& mass, double t,
+                      const Vector& q, const Vector& v, Vector& f, Vector& rhs, Vector& acc,
+                      int64_t& force_evals);
+
 // the options both adapters share, checked before anything is built.
 struct CommonOptions {
   double rtol, atol, max_step_s;
@@ -148,11 +170,18 @@ struct CommonOptions {
 void CheckSetup(const std::string& solver, const CommonOptions& options,
                 const SecondOrderSystem& sys, const State& state);
 
+// throws InputError "<solver>: state.h must be a positive grid step in s, got ..." unless
+// h is positive and finite.
+void CheckGridStep(const std::string& solver, double h);
+
 // x with 10 significant digits, for messages.
 std::string Num(double x);
 
 // y (2n) = [q + q_lo; v + v_lo], the true state (the low parts only when present).
 void LoadState(const State& state, int n, double* y);
+
+// grid point k into the state: q, v, a (n), no low parts, state.n = k.
+void StoreGridPoint(int64_t k, const Vector& q, const Vector& v, const Vector& a, State& state);
 
 // the grid point an adapter last returned. its SUNDIALS memory sits at that point
 // unless invalidated (a failure, or a step under way); when the state no longer matches
@@ -169,6 +198,59 @@ class LastPoint {
   double t0_ = 0.0, h_ = 0.0;
   Vector q_, v_;
 };
+
+// fixed-step mode: every internal step is the grid step. the error weights are scaled by
+// kFixedStepWeightScale, so the error test cannot fail; the minimum step is the grid
+// step less kMinStepSlack (relative); a step is "of size h" within kStepHoldTolerance h
+// plus kStepHoldUlps ulp of t, the round-off of a step that ends on a stop time t:
+// (t - t_n) is exact only to a few ulp of t.
+constexpr double kFixedStepWeightScale = 1e-100;
+constexpr double kMinStepSlack = 1e-10;
+constexpr double kStepHoldTolerance = 1e-12;
+constexpr double kStepHoldUlps = 16.0;
+
+// the fixed-step error weights (CVEwtFn, IDAEwtFn bodies): w_i = kFixedStepWeightScale /
+// (rtol |y_i| + atol).
+void FixedStepWeights(N_Vector y, N_Vector w, double rtol, double atol);
+
+// fixed-step mode, after grid step k (time tout) was reached with `steps` internal steps,
+// the last of size hlast: throws StepFailure "<TITLE> could not hold the fixed step h=...
+// at t=...: it took ..." unless that was exactly one step of h (kStepHoldTolerance h +
+// kStepHoldUlps ulp of tout).
+void CheckStepHeld(const SolverNames& names, double h, double tout, int64_t k, long steps,
+                   double hlast);
+
+// the StepFailure for a negative flag from CVode / IDASolve, the solver at time tcur,
+// while advancing to grid step k (time tout) from grid step `from` (where the state is
+// left): "<TITLE> could not hold the fixed step h=... at t=...: " in fixed-step mode,
+// "<id> failed at t=... s: " otherwise, then the flag name, the grid steps and
+// SUNDIALS' last error.
+[[noreturn]] void ThrowSolveFailure(const SolverNames& names, int flag, const ErrorLog& log,
+                                    bool fixed_step, double h, double tcur, int64_t k, double tout,
+                                    int64_t from);
+
+// an adapter's AdvanceTo after its own checks: re-initialises m from the state when it no
+// longer sits at the last point returned (the grid step checked first), then m.StepTo
+// grid point by grid point up to n_target; stats = m.Stats() after, also on a throw.
+template <class Impl>
+void AdvanceGrid(const std::string& solver, Impl& m, State& state, int64_t n_target,
+                 IntegratorStats& stats) {
+  if (!m.last.Matches(state)) {
+    CheckGridStep(solver, state.h);
+    m.Reinit(state);
+  }
+  try {
+    for (int64_t k = state.n + 1; k <= n_target; ++k) m.StepTo(state, k);
+  } catch (...) {
+    stats = m.Stats();
+    throw;
+  }
+  stats = m.Stats();
+}
+
+// base plus the counters of the current solver memory; force_evals replaces base's.
+IntegratorStats AddStats(IntegratorStats base, long steps, long iterations, long jacobian_evals,
+                         long rejected, int64_t force_evals);
 
 // df/dq, df/dv (n x n) of the total force by forward differences of sys.Force, for
 // systems whose force terms have no Jacobian, where SUNDIALS' own difference
@@ -188,6 +270,18 @@ class DifferenceJacobian {
   Matrix dense_;
 };
 
+// the Newton solver on y; throws InternalError when SUNDIALS cannot create it.
+NonlinearSolverPtr MakeNewton(N_Vector y, SUNContext ctx);
+
+// a (nn x nn, nn = 2 n) and the direct linear solver on it: KLU on a CSC matrix when
+// sparse (first sized for 2 nn entries plus those of M, C, K), else dense LU. throws
+// InternalError when SUNDIALS cannot create them.
+void MakeLinearSolver(bool sparse, const SecondOrderSystem& sys, sunindextype nn, N_Vector y,
+                      SUNContext ctx, MatrixPtr& a, LinearSolverPtr& ls);
+
+// t += scale b (entry (i, j) at (row0 + i, col0 + j)), column by column.
+void AddBlock(const SparseMatrix& b, int row0, int col0, double scale, Triplets& t);
+
 // a (N x N SUNDIALS dense matrix) = j (N x N).
 void WriteDense(const SparseMatrix& j, SUNMatrix a);
 
@@ -202,5 +296,11 @@ class GrowingPattern {
  private:
   SparseMatrix pattern_;  // structure only
 };
+
+// the iteration matrix jac into the linear solver's matrix a: dense, or CSC on the
+// growing pattern, KLU redoing its symbolic analysis when the pattern grew (a contact
+// closed; InternalError "<id>: SUNLinSol_KLUReInit failed" when it cannot).
+void WriteJacobian(const SolverNames& names, bool sparse, const SparseMatrix& jac, SUNMatrix a,
+                   GrowingPattern& pattern, SUNLinearSolver ls);
 
 }  // namespace rq::sundials

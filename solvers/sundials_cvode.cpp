@@ -2,15 +2,6 @@
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunmatrix/sunmatrix_sparse.h>
-#include <sunnonlinsol/sunnonlinsol_newton.h>
-
-#include <cmath>
-#include <limits>
-#include <sstream>
 
 #include "solvers/sundials_common.h"
 
@@ -18,25 +9,15 @@ namespace rq {
 
 namespace {
 
-// error weights are scaled by this in fixed-step mode: the error test cannot fail.
-constexpr double kFixedStepWeightScale = 1e-100;
 // CVODE's default Newton convergence coefficient (CORTES).
 constexpr double kNewtonCoefficient = 0.1;
-// relative slack between the grid step and CVODE's minimum step in fixed-step mode.
-constexpr double kMinStepSlack = 1e-10;
-// "the step taken was h" in fixed-step mode: within 1e-12 h, plus the round-off of a
-// step that ends on a stop time t, (t - t_n) is exact only to a few ulp of t.
-constexpr double kStepHoldTolerance = 1e-12;
-constexpr double kStepHoldUlps = 16.0;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// how the messages name this adapter
+const sundials::SolverNames kNames{"cvode", "CVODE", &CVodeGetReturnFlagName};
 
 struct CvodeMemDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
-
-std::string FlagName(int flag) { return sundials::TakeFlagName(CVodeGetReturnFlagName(flag)); }
-
-using sundials::Num;
 
 }  // namespace
 
@@ -110,11 +91,7 @@ int Cvode::Impl::Jac(sunrealtype t, N_Vector y, N_Vector, SUNMatrix j, void* dat
 
 int Cvode::Impl::FixedStepWeights(N_Vector y, N_Vector w, void* data) {
   auto* self = static_cast<Impl*>(data);
-  const sunindextype len = N_VGetLength(y);
-  const double* yd = N_VGetArrayPointer(y);
-  double* wd = N_VGetArrayPointer(w);
-  for (sunindextype i = 0; i < len; ++i)
-    wd[i] = kFixedStepWeightScale / (self->opt.rtol * std::abs(yd[i]) + self->opt.atol);
+  sundials::FixedStepWeights(y, w, self->opt.rtol, self->opt.atol);
   return 0;
 }
 
@@ -127,12 +104,7 @@ void Cvode::Impl::EvalRhs(double t, const double* yd, double* ydot) {
 }
 
 void Cvode::Impl::EvalAcceleration(double t) {
-  sys->Force(t, q, v, f);
-  ++force_evals;
-  rhs = f;
-  rhs.noalias() -= sys->damping() * v;
-  rhs.noalias() -= sys->stiffness() * q;
-  mass.Solve(rhs, acc);
+  sundials::EvalAcceleration(*sys, mass, t, q, v, f, rhs, acc, force_evals);
 }
 
 void Cvode::Impl::EvalJacobian(double t, const double* yd, SUNMatrix j) {
@@ -146,32 +118,17 @@ void Cvode::Impl::EvalJacobian(double t, const double* yd, SUNMatrix j) {
   jac_triplets.clear();
   for (int i = 0; i < 2 * n; ++i) jac_triplets.emplace_back(i, i, 0.0);
   for (int i = 0; i < n; ++i) jac_triplets.emplace_back(i, n + i, 1.0);
-  auto add = [&](const SparseMatrix& b, int col0, double sign) {
-    for (int c = 0; c < b.outerSize(); ++c)
-      for (SparseMatrix::InnerIterator it(b, c); it; ++it)
-        jac_triplets.emplace_back(n + it.row(), col0 + it.col(), sign * it.value());
-  };
-  add(minv_k, 0, -1.0);
-  add(minv_c, n, -1.0);
-  if (dfdq.nonZeros() > 0) add(mass.Solve(dfdq), 0, 1.0);
-  if (dfdv.nonZeros() > 0) add(mass.Solve(dfdv), n, 1.0);
+  sundials::AddBlock(minv_k, n, 0, -1.0, jac_triplets);
+  sundials::AddBlock(minv_c, n, n, -1.0, jac_triplets);
+  if (dfdq.nonZeros() > 0) sundials::AddBlock(mass.Solve(dfdq), n, 0, 1.0, jac_triplets);
+  if (dfdv.nonZeros() > 0) sundials::AddBlock(mass.Solve(dfdv), n, n, 1.0, jac_triplets);
   jac.resize(2 * n, 2 * n);
   jac.setFromTriplets(jac_triplets.begin(), jac_triplets.end());
-  if (!opt.sparse) {
-    sundials::WriteDense(jac, j);
-    return;
-  }
-  if (pattern.Write(jac, j)) {
-    // new structural entries (a contact closed): KLU redoes its symbolic analysis
-    if (SUNLinSol_KLUReInit(ls.get(), j, SUNSparseMatrix_NNZ(j), SUNKLU_REINIT_PARTIAL) != 0)
-      throw InternalError("cvode: SUNLinSol_KLUReInit failed");
-  }
+  sundials::WriteJacobian(kNames, opt.sparse, jac, j, pattern, ls.get());
 }
 
 void Cvode::Impl::Check(int flag, const char* call) const {
-  if (flag < 0)
-    throw InternalError(std::string("cvode: ") + call + " returned " + FlagName(flag) +
-                        (log.last_error().empty() ? "" : ": " + log.last_error()));
+  sundials::CheckCall(kNames, flag, call, log);
 }
 
 void Cvode::Impl::ApplyStepLimits(double h) {
@@ -179,7 +136,7 @@ void Cvode::Impl::ApplyStepLimits(double h) {
     // order matters: CVODE rejects hmin > hmax at every call
     Check(CVodeSetMinStep(mem.get(), 0.0), "CVodeSetMinStep");
     Check(CVodeSetMaxStep(mem.get(), h), "CVodeSetMaxStep");
-    Check(CVodeSetMinStep(mem.get(), h * (1.0 - kMinStepSlack)), "CVodeSetMinStep");
+    Check(CVodeSetMinStep(mem.get(), h * (1.0 - sundials::kMinStepSlack)), "CVodeSetMinStep");
     Check(CVodeSetInitStep(mem.get(), h), "CVodeSetInitStep");
   } else if (opt.max_step_s > 0.0) {
     Check(CVodeSetMaxStep(mem.get(), opt.max_step_s), "CVodeSetMaxStep");
@@ -198,28 +155,14 @@ void Cvode::Impl::Create(double t0, const State& state) {
   Check(CVodeSetUserData(mem.get(), this), "CVodeSetUserData");
   if (opt.fixed_step) {
     Check(CVodeWFtolerances(mem.get(), &Impl::FixedStepWeights), "CVodeWFtolerances");
-    Check(CVodeSetNonlinConvCoef(mem.get(), kNewtonCoefficient * kFixedStepWeightScale),
+    Check(CVodeSetNonlinConvCoef(mem.get(), kNewtonCoefficient * sundials::kFixedStepWeightScale),
           "CVodeSetNonlinConvCoef");
   } else {
     Check(CVodeSStolerances(mem.get(), opt.rtol, opt.atol), "CVodeSStolerances");
   }
-  nls.reset(SUNNonlinSol_Newton(y.get(), ctx.get()));
-  if (!nls) throw InternalError("SUNNonlinSol_Newton failed");
+  nls = sundials::MakeNewton(y.get(), ctx.get());
   Check(CVodeSetNonlinearSolver(mem.get(), nls.get()), "CVodeSetNonlinearSolver");
-  if (opt.sparse) {
-    const SparseMatrix& m = sys->mass();
-    const sunindextype nnz_guess =
-        2 * nn + sys->stiffness().nonZeros() + sys->damping().nonZeros() + m.nonZeros();
-    a.reset(SUNSparseMatrix(nn, nn, nnz_guess, CSC_MAT, ctx.get()));
-    if (!a) throw InternalError("SUNSparseMatrix failed");
-    ls.reset(SUNLinSol_KLU(y.get(), a.get(), ctx.get()));
-    if (!ls) throw InternalError("SUNLinSol_KLU failed");
-  } else {
-    a.reset(SUNDenseMatrix(nn, nn, ctx.get()));
-    if (!a) throw InternalError("SUNDenseMatrix failed");
-    ls.reset(SUNLinSol_Dense(y.get(), a.get(), ctx.get()));
-    if (!ls) throw InternalError("SUNLinSol_Dense failed");
-  }
+  sundials::MakeLinearSolver(opt.sparse, *sys, nn, y.get(), ctx.get(), a, ls);
   Check(CVodeSetLinearSolver(mem.get(), ls.get(), a.get()), "CVodeSetLinearSolver");
   if (analytic_jacobian || own_differences)
     Check(CVodeSetJacFn(mem.get(), &Impl::Jac), "CVodeSetJacFn");
@@ -236,7 +179,6 @@ void Cvode::Impl::Reinit(const State& state) {
 }
 
 IntegratorStats Cvode::Impl::Stats() const {
-  IntegratorStats s = base;
   long nst = 0, nni = 0, nje = 0, netf = 0;
   if (mem) {
     CVodeGetNumSteps(mem.get(), &nst);
@@ -244,12 +186,7 @@ IntegratorStats Cvode::Impl::Stats() const {
     CVodeGetNumJacEvals(mem.get(), &nje);
     CVodeGetNumErrTestFails(mem.get(), &netf);
   }
-  s.steps += nst;
-  s.iterations += nni;
-  s.jacobian_evals += nje;
-  s.rejected += netf;
-  s.force_evals = force_evals;
-  return s;
+  return sundials::AddStats(base, nst, nni, nje, netf, force_evals);
 }
 
 void Cvode::Impl::StepTo(State& state, int64_t k) {
@@ -265,43 +202,21 @@ void Cvode::Impl::StepTo(State& state, int64_t k) {
   if (flag < 0) {
     sunrealtype tcur = tret;
     CVodeGetCurrentTime(mem.get(), &tcur);
-    std::ostringstream os;
-    if (opt.fixed_step)
-      os << "CVODE could not hold the fixed step h=" << Num(state.h) << " at t=" << Num(tcur)
-         << ": ";
-    else
-      os << "cvode failed at t=" << Num(tcur) << " s: ";
-    os << FlagName(flag) << " while advancing to grid step " << k << " (t=" << Num(tout)
-       << " s); state left at grid step " << state.n;
-    if (!log.last_error().empty()) os << ": " << log.last_error();
-    throw StepFailure(os.str(), tcur, k);
+    sundials::ThrowSolveFailure(kNames, flag, log, opt.fixed_step, state.h, tcur, k, tout, state.n);
   }
   if (opt.fixed_step) {
     long nst_after = 0;
     sunrealtype hlast = 0.0;
     CVodeGetNumSteps(mem.get(), &nst_after);
     CVodeGetLastStep(mem.get(), &hlast);
-    if (nst_after - nst_before != 1 ||
-        std::abs(hlast - state.h) >
-            kStepHoldTolerance * state.h + kStepHoldUlps * kEps * std::abs(tout)) {
-      std::ostringstream os;
-      os << "CVODE could not hold the fixed step h=" << Num(state.h) << " at t=" << Num(tout)
-         << ": it took " << (nst_after - nst_before) << " internal steps to reach grid step " << k
-         << ", the last of size " << Num(hlast) << " s";
-      throw StepFailure(os.str(), tout, k);
-    }
+    sundials::CheckStepHeld(kNames, state.h, tout, k, nst_after - nst_before, hlast);
   }
   // the acceleration from (2) at the grid point, then the state
   const auto yv = sundials::View(y.get());
   q = yv.head(n);
   v = yv.tail(n);
   EvalAcceleration(tout);
-  state.q = q;
-  state.v = v;
-  state.a = acc;
-  state.q_lo.resize(0);
-  state.v_lo.resize(0);
-  state.n = k;
+  sundials::StoreGridPoint(k, q, v, acc, state);
   last.Record(state);
 }
 
@@ -313,7 +228,7 @@ void Cvode::Initialize(const SecondOrderSystem& sys, State& state) {
   const CvodeOptions& o = options_;
   const int n = sys.size();
   sundials::CheckSetup(
-      "cvode",
+      kNames.id,
       {o.rtol, o.atol, o.max_step_s, o.max_num_steps, o.max_order, o.adams ? 12 : 5, o.sparse}, sys,
       state);
   const bool analytic = sys.HasForceJacobian();
@@ -351,18 +266,7 @@ void Cvode::AdvanceTo(State& state, int64_t n_target) {
   if (n_target == state.n) return;
   RQ_VERIFY(state.q.size() == m.n && state.v.size() == m.n,
             "cvode: state has " << state.q.size() << " dof, the system " << m.n);
-  if (!m.last.Matches(state)) {
-    if (!(state.h > 0.0) || !std::isfinite(state.h))
-      throw InputError("cvode: state.h must be a positive grid step in s, got " + Num(state.h));
-    m.Reinit(state);
-  }
-  try {
-    for (int64_t k = state.n + 1; k <= n_target; ++k) m.StepTo(state, k);
-  } catch (...) {
-    stats_ = m.Stats();
-    throw;
-  }
-  stats_ = m.Stats();
+  sundials::AdvanceGrid(kNames.id, m, state, n_target, stats_);
 }
 
 }  // namespace rq

@@ -2,15 +2,6 @@
 
 #include <ida/ida.h>
 #include <ida/ida_ls.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunmatrix/sunmatrix_sparse.h>
-#include <sunnonlinsol/sunnonlinsol_newton.h>
-
-#include <cmath>
-#include <limits>
-#include <sstream>
 
 #include "solvers/sundials_common.h"
 
@@ -18,25 +9,15 @@ namespace rq {
 
 namespace {
 
-// error weights are scaled by this in fixed-step mode: the error test cannot fail.
-constexpr double kFixedStepWeightScale = 1e-100;
 // IDA's default Newton convergence coefficient (epcon).
 constexpr double kNewtonCoefficient = 0.33;
-// relative slack between the grid step and IDA's minimum step in fixed-step mode.
-constexpr double kMinStepSlack = 1e-10;
-// "the step taken was h" in fixed-step mode: within 1e-12 h, plus the round-off of a
-// step that ends on a stop time t, (t - t_n) is exact only to a few ulp of t.
-constexpr double kStepHoldTolerance = 1e-12;
-constexpr double kStepHoldUlps = 16.0;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// how the messages name this adapter
+const sundials::SolverNames kNames{"ida", "IDA", &IDAGetReturnFlagName};
 
 struct IdaMemDeleter {
   void operator()(void* mem) const { IDAFree(&mem); }
 };
-
-std::string FlagName(int flag) { return sundials::TakeFlagName(IDAGetReturnFlagName(flag)); }
-
-using sundials::Num;
 
 }  // namespace
 
@@ -112,11 +93,7 @@ int Ida::Impl::Jac(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vector
 
 int Ida::Impl::FixedStepWeights(N_Vector y, N_Vector w, void* data) {
   auto* self = static_cast<Impl*>(data);
-  const sunindextype len = N_VGetLength(y);
-  const double* yd = N_VGetArrayPointer(y);
-  double* wd = N_VGetArrayPointer(w);
-  for (sunindextype i = 0; i < len; ++i)
-    wd[i] = kFixedStepWeightScale / (self->opt.rtol * std::abs(yd[i]) + self->opt.atol);
+  sundials::FixedStepWeights(y, w, self->opt.rtol, self->opt.atol);
   return 0;
 }
 
@@ -138,12 +115,7 @@ void Ida::Impl::EvalResidual(double t, const double* yd, const double* ypd, doub
 }
 
 void Ida::Impl::EvalAcceleration(double t) {
-  sys->Force(t, q, v, f);
-  ++force_evals;
-  rhs = f;
-  rhs.noalias() -= sys->damping() * v;
-  rhs.noalias() -= sys->stiffness() * q;
-  mass.Solve(rhs, acc);
+  sundials::EvalAcceleration(*sys, mass, t, q, v, f, rhs, acc, force_evals);
 }
 
 void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j) {
@@ -160,33 +132,18 @@ void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j)
     jac_triplets.emplace_back(i, n + i, -1.0);
     jac_triplets.emplace_back(n + i, n + i, 0.0);
   }
-  auto add = [&](const SparseMatrix& b, int col0, double scale) {
-    for (int c = 0; c < b.outerSize(); ++c)
-      for (SparseMatrix::InnerIterator it(b, c); it; ++it)
-        jac_triplets.emplace_back(n + it.row(), col0 + it.col(), scale * it.value());
-  };
-  add(sys->stiffness(), 0, 1.0);
-  add(dfdq, 0, -1.0);
-  add(sys->damping(), n, 1.0);
-  add(dfdv, n, -1.0);
-  add(sys->mass(), n, cj);
+  sundials::AddBlock(sys->stiffness(), n, 0, 1.0, jac_triplets);
+  sundials::AddBlock(dfdq, n, 0, -1.0, jac_triplets);
+  sundials::AddBlock(sys->damping(), n, n, 1.0, jac_triplets);
+  sundials::AddBlock(dfdv, n, n, -1.0, jac_triplets);
+  sundials::AddBlock(sys->mass(), n, n, cj, jac_triplets);
   jac.resize(2 * n, 2 * n);
   jac.setFromTriplets(jac_triplets.begin(), jac_triplets.end());
-  if (!opt.sparse) {
-    sundials::WriteDense(jac, j);
-    return;
-  }
-  if (pattern.Write(jac, j)) {
-    // new structural entries (a contact closed): KLU redoes its symbolic analysis
-    if (SUNLinSol_KLUReInit(ls.get(), j, SUNSparseMatrix_NNZ(j), SUNKLU_REINIT_PARTIAL) != 0)
-      throw InternalError("ida: SUNLinSol_KLUReInit failed");
-  }
+  sundials::WriteJacobian(kNames, opt.sparse, jac, j, pattern, ls.get());
 }
 
 void Ida::Impl::Check(int flag, const char* call) const {
-  if (flag < 0)
-    throw InternalError(std::string("ida: ") + call + " returned " + FlagName(flag) +
-                        (log.last_error().empty() ? "" : ": " + log.last_error()));
+  sundials::CheckCall(kNames, flag, call, log);
 }
 
 void Ida::Impl::LoadState(const State& state) {
@@ -205,7 +162,7 @@ void Ida::Impl::ApplyStepLimits(double h) {
     // order matters: IDA rejects hmin > hmax at every call
     Check(IDASetMinStep(mem.get(), 0.0), "IDASetMinStep");
     Check(IDASetMaxStep(mem.get(), h), "IDASetMaxStep");
-    Check(IDASetMinStep(mem.get(), h * (1.0 - kMinStepSlack)), "IDASetMinStep");
+    Check(IDASetMinStep(mem.get(), h * (1.0 - sundials::kMinStepSlack)), "IDASetMinStep");
     Check(IDASetInitStep(mem.get(), h), "IDASetInitStep");
   } else if (opt.max_step_s > 0.0) {
     Check(IDASetMaxStep(mem.get(), opt.max_step_s), "IDASetMaxStep");
@@ -224,27 +181,14 @@ void Ida::Impl::Create(const State& state) {
   Check(IDASetUserData(mem.get(), this), "IDASetUserData");
   if (opt.fixed_step) {
     Check(IDAWFtolerances(mem.get(), &Impl::FixedStepWeights), "IDAWFtolerances");
-    Check(IDASetNonlinConvCoef(mem.get(), kNewtonCoefficient * kFixedStepWeightScale),
+    Check(IDASetNonlinConvCoef(mem.get(), kNewtonCoefficient * sundials::kFixedStepWeightScale),
           "IDASetNonlinConvCoef");
   } else {
     Check(IDASStolerances(mem.get(), opt.rtol, opt.atol), "IDASStolerances");
   }
-  nls.reset(SUNNonlinSol_Newton(yy.get(), ctx.get()));
-  if (!nls) throw InternalError("SUNNonlinSol_Newton failed");
+  nls = sundials::MakeNewton(yy.get(), ctx.get());
   Check(IDASetNonlinearSolver(mem.get(), nls.get()), "IDASetNonlinearSolver");
-  if (opt.sparse) {
-    const sunindextype nnz_guess =
-        2 * nn + sys->stiffness().nonZeros() + sys->damping().nonZeros() + sys->mass().nonZeros();
-    a.reset(SUNSparseMatrix(nn, nn, nnz_guess, CSC_MAT, ctx.get()));
-    if (!a) throw InternalError("SUNSparseMatrix failed");
-    ls.reset(SUNLinSol_KLU(yy.get(), a.get(), ctx.get()));
-    if (!ls) throw InternalError("SUNLinSol_KLU failed");
-  } else {
-    a.reset(SUNDenseMatrix(nn, nn, ctx.get()));
-    if (!a) throw InternalError("SUNDenseMatrix failed");
-    ls.reset(SUNLinSol_Dense(yy.get(), a.get(), ctx.get()));
-    if (!ls) throw InternalError("SUNLinSol_Dense failed");
-  }
+  sundials::MakeLinearSolver(opt.sparse, *sys, nn, yy.get(), ctx.get(), a, ls);
   Check(IDASetLinearSolver(mem.get(), ls.get(), a.get()), "IDASetLinearSolver");
   if (analytic_jacobian || own_differences)
     Check(IDASetJacFn(mem.get(), &Impl::Jac), "IDASetJacFn");
@@ -261,7 +205,6 @@ void Ida::Impl::Reinit(const State& state) {
 }
 
 IntegratorStats Ida::Impl::Stats() const {
-  IntegratorStats s = base;
   long nst = 0, nni = 0, nje = 0, netf = 0;
   if (mem) {
     IDAGetNumSteps(mem.get(), &nst);
@@ -269,12 +212,7 @@ IntegratorStats Ida::Impl::Stats() const {
     IDAGetNumJacEvals(mem.get(), &nje);
     IDAGetNumErrTestFails(mem.get(), &netf);
   }
-  s.steps += nst;
-  s.iterations += nni;
-  s.jacobian_evals += nje;
-  s.rejected += netf;
-  s.force_evals = force_evals;
-  return s;
+  return sundials::AddStats(base, nst, nni, nje, netf, force_evals);
 }
 
 void Ida::Impl::StepTo(State& state, int64_t k) {
@@ -290,42 +228,21 @@ void Ida::Impl::StepTo(State& state, int64_t k) {
   if (flag < 0) {
     sunrealtype tcur = tret;
     IDAGetCurrentTime(mem.get(), &tcur);
-    std::ostringstream os;
-    if (opt.fixed_step)
-      os << "IDA could not hold the fixed step h=" << Num(state.h) << " at t=" << Num(tcur) << ": ";
-    else
-      os << "ida failed at t=" << Num(tcur) << " s: ";
-    os << FlagName(flag) << " while advancing to grid step " << k << " (t=" << Num(tout)
-       << " s); state left at grid step " << state.n;
-    if (!log.last_error().empty()) os << ": " << log.last_error();
-    throw StepFailure(os.str(), tcur, k);
+    sundials::ThrowSolveFailure(kNames, flag, log, opt.fixed_step, state.h, tcur, k, tout, state.n);
   }
   if (opt.fixed_step) {
     long nst_after = 0;
     sunrealtype hlast = 0.0;
     IDAGetNumSteps(mem.get(), &nst_after);
     IDAGetLastStep(mem.get(), &hlast);
-    if (nst_after - nst_before != 1 ||
-        std::abs(hlast - state.h) >
-            kStepHoldTolerance * state.h + kStepHoldUlps * kEps * std::abs(tout)) {
-      std::ostringstream os;
-      os << "IDA could not hold the fixed step h=" << Num(state.h) << " at t=" << Num(tout)
-         << ": it took " << (nst_after - nst_before) << " internal steps to reach grid step " << k
-         << ", the last of size " << Num(hlast) << " s";
-      throw StepFailure(os.str(), tout, k);
-    }
+    sundials::CheckStepHeld(kNames, state.h, tout, k, nst_after - nst_before, hlast);
   }
   // the acceleration from (1) at the grid point, then the state
   const auto yv = sundials::View(yy.get());
   q = yv.head(n);
   v = yv.tail(n);
   EvalAcceleration(tout);
-  state.q = q;
-  state.v = v;
-  state.a = acc;
-  state.q_lo.resize(0);
-  state.v_lo.resize(0);
-  state.n = k;
+  sundials::StoreGridPoint(k, q, v, acc, state);
   last.Record(state);
 }
 
@@ -336,8 +253,9 @@ Ida::~Ida() = default;
 void Ida::Initialize(const SecondOrderSystem& sys, State& state) {
   const IdaOptions& o = options_;
   const int n = sys.size();
-  sundials::CheckSetup(
-      "ida", {o.rtol, o.atol, o.max_step_s, o.max_num_steps, o.max_order, 5, o.sparse}, sys, state);
+  sundials::CheckSetup(kNames.id,
+                       {o.rtol, o.atol, o.max_step_s, o.max_num_steps, o.max_order, 5, o.sparse},
+                       sys, state);
 
   impl_ = std::make_unique<Impl>(o);
   Impl& m = *impl_;
@@ -363,18 +281,7 @@ void Ida::AdvanceTo(State& state, int64_t n_target) {
   if (n_target == state.n) return;
   RQ_VERIFY(state.q.size() == m.n && state.v.size() == m.n,
             "ida: state has " << state.q.size() << " dof, the system " << m.n);
-  if (!m.last.Matches(state)) {
-    if (!(state.h > 0.0) || !std::isfinite(state.h))
-      throw InputError("ida: state.h must be a positive grid step in s, got " + Num(state.h));
-    m.Reinit(state);
-  }
-  try {
-    for (int64_t k = state.n + 1; k <= n_target; ++k) m.StepTo(state, k);
-  } catch (...) {
-    stats_ = m.Stats();
-    throw;
-  }
-  stats_ = m.Stats();
+  sundials::AdvanceGrid(kNames.id, m, state, n_target, stats_);
 }
 
 }  // namespace rq
