@@ -66,12 +66,17 @@ void SecondOrderSystem::Check() const {
 
 void SecondOrderSystem::AddForceTerm(std::shared_ptr<const ForceTerm> term) {
   RQ_VERIFY(term != nullptr, "null force term");
-  n_switches_ += term->NumSwitches();
+  if (term->NumSwitches() > 0) {
+    switching_.push_back({term.get(), n_switches_});
+    n_switches_ += term->NumSwitches();
+  }
   terms_.push_back(std::move(term));
 }
 
 void SecondOrderSystem::Force(double t, const Vector& q, const Vector& v, Vector& f) const {
-  f.setZero(n_);
+  if (f.size() != n_) f.resize(n_);
+  double* fp = f.data();
+  for (int i = 0; i < n_; ++i) fp[i] = 0.0;  // (a loop: no memset call for one dof)
   for (const auto& term : terms_) term->AddForce(t, q, v, f);
 }
 
@@ -92,12 +97,8 @@ void SecondOrderSystem::ForceJacobian(double t, const Vector& q, const Vector& v
 }
 
 void SecondOrderSystem::Switches(double t, const Vector& q, const Vector& v, Vector& s) const {
-  s.resize(n_switches_);
-  int k = 0;
-  for (const auto& term : terms_) {
-    term->Switches(t, q, v, s.data() + k);
-    k += term->NumSwitches();
-  }
+  if (s.size() != n_switches_) s.resize(n_switches_);
+  for (const auto& sw : switching_) sw.term->Switches(t, q, v, s.data() + sw.offset);
 }
 
 Vector SecondOrderSystem::Acceleration(double t, const Vector& q, const Vector& v) const {

@@ -97,6 +97,11 @@ class SecondOrderSystem {
   bool modal_ = false;
   Vector omega2_;
   std::vector<std::shared_ptr<const ForceTerm>> terms_;
+  struct Switching {
+    const ForceTerm* term;  // owned by terms_
+    int offset;             // its first switching function in the system's list
+  };
+  std::vector<Switching> switching_;
   int n_switches_ = 0;
 };
 
