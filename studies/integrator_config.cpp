@@ -97,23 +97,18 @@ IntegratorConfig ParseIntegratorConfig(JsonObject& obj) {
       obj.Fail("dt_s", "no dt_s for an adaptive run (set \"fixed_step\": true to hold dt_s, "
                        "or \"max_step_s\" to bound the adaptive step)");
     }
-    if (cv) {
-      c.cvode.sparse = sparse;
-      c.cvode.rtol = rtol;
-      c.cvode.atol = atol;
-      c.cvode.fixed_step = fixed;
-      c.cvode.max_step_s = max_step;
-      c.cvode.max_order = static_cast<int>(order);
-      c.cvode.max_num_steps = static_cast<long>(max_steps);
-    } else {
-      c.ida.sparse = sparse;
-      c.ida.rtol = rtol;
-      c.ida.atol = atol;
-      c.ida.fixed_step = fixed;
-      c.ida.max_step_s = max_step;
-      c.ida.max_order = static_cast<int>(order);
-      c.ida.max_num_steps = static_cast<long>(max_steps);
-    }
+    // CvodeOptions and IdaOptions share these fields
+    auto common = [&](auto& o) {
+      o.sparse = sparse;
+      o.rtol = rtol;
+      o.atol = atol;
+      o.fixed_step = fixed;
+      o.max_step_s = max_step;
+      o.max_order = static_cast<int>(order);
+      o.max_num_steps = static_cast<long>(max_steps);
+    };
+    if (cv) common(c.cvode);
+    else common(c.ida);
   }
   obj.Finish();
   return c;

@@ -66,11 +66,9 @@ std::vector<double> Trajectory(const SecondOrderSystem& sys, const Method& m, do
   return x;
 }
 
-TEST(Agreement, EverySolverAgreesOnTheSeedContactProblem) {
-  const SecondOrderSystem sys = BuildSdofSystem(SeedSdofProblem(true));
-  const auto methods = Methods();
-  std::vector<std::vector<double>> x;
-  for (const auto& m : methods) x.push_back(Trajectory(sys, m, 0.5, Vector::Zero(1), 0));
+// every pair of trajectories within the sum of the two methods' error bounds
+void ExpectPairwiseAgreement(const std::vector<Method>& methods,
+                             const std::vector<std::vector<double>>& x) {
   for (size_t a = 0; a < methods.size(); ++a)
     for (size_t b = a + 1; b < methods.size(); ++b) {
       double diff = 0;
@@ -78,6 +76,14 @@ TEST(Agreement, EverySolverAgreesOnTheSeedContactProblem) {
       EXPECT_LE(diff, methods[a].error_bound + methods[b].error_bound)
           << methods[a].config.Label() << " vs " << methods[b].config.Label();
     }
+}
+
+TEST(Agreement, EverySolverAgreesOnTheSeedContactProblem) {
+  const SecondOrderSystem sys = BuildSdofSystem(SeedSdofProblem(true));
+  const auto methods = Methods();
+  std::vector<std::vector<double>> x;
+  for (const auto& m : methods) x.push_back(Trajectory(sys, m, 0.5, Vector::Zero(1), 0));
+  ExpectPairwiseAgreement(methods, x);
 }
 
 TEST(Agreement, EverySolverAgreesOnTwoModesWithNonDiagonalDampingAndAContact) {
@@ -98,15 +104,9 @@ TEST(Agreement, EverySolverAgreesOnTwoModesWithNonDiagonalDampingAndAContact) {
   const auto methods = Methods();
   std::vector<std::vector<double>> x;
   for (const auto& m : methods) x.push_back(Trajectory(sys, m, 2.0, q0, 0));
-  for (size_t a = 0; a < methods.size(); ++a)
-    for (size_t b = a + 1; b < methods.size(); ++b) {
-      double diff = 0;
-      for (size_t k = 0; k < x[a].size(); ++k) diff = std::max(diff, std::fabs(x[a][k] - x[b][k]));
-      // the bounds above are for the seed problem (omega_c = 70.7 rad/s); here the
-      // stiffest phase has omega = sqrt(425) = 20.6 rad/s, so they hold a fortiori
-      EXPECT_LE(diff, methods[a].error_bound + methods[b].error_bound)
-          << methods[a].config.Label() << " vs " << methods[b].config.Label();
-    }
+  // the bounds are for the seed problem (omega_c = 70.7 rad/s); here the stiffest phase
+  // has omega = sqrt(425) = 20.6 rad/s, so they hold a fortiori
+  ExpectPairwiseAgreement(methods, x);
 }
 
 }  // namespace

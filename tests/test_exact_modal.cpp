@@ -11,6 +11,7 @@
 #include "core/force_terms.h"
 #include "solvers/exact_modal.h"
 #include "solvers/modal_transfer.h"
+#include "studies/sdof_study.h"
 #include "verification/sdof_reference.h"
 
 namespace rq {
@@ -323,11 +324,7 @@ TEST(ExactModal, NonDiagonalModalDampingMatchesTheMatrixExponential) {
 
 TEST(ExactModal, TinyStepsStayOnTheClosedFormWithGravity) {
   const SdofProblem p = SeedSdofProblem(false);
-  Vector om(1), ze(1);
-  om << p.omega_rad_s;
-  ze << p.damping_ratio;
-  SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
-  sys.AddForceTerm(std::make_shared<ConstantForce>(Vector::Constant(1, p.gravity_N)));
+  const SecondOrderSystem sys = BuildSdofSystem(p);
   ExactModal ex;
   const double h = 1e-7;
   State s = MakeState(1, 0.0, h);
@@ -371,13 +368,8 @@ TEST(ExactModal, RefusesDegreeOutOfRange) {
 }
 
 TEST(ExactModal, NonConvergedIterationFailsWithTimeAndResidual) {
-  SdofProblem p = SeedSdofProblem(true);
-  Vector om(1), ze(1);
-  om << p.omega_rad_s;
-  ze << p.damping_ratio;
-  SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
-  sys.AddForceTerm(std::make_shared<ConstantForce>(Vector::Constant(1, p.gravity_N)));
-  sys.AddForceTerm(std::make_shared<GapSpring>(0, p.stiffness_N_per_m, p.gap_m));
+  const SdofProblem p = SeedSdofProblem(true);
+  const SecondOrderSystem sys = BuildSdofSystem(p);
   ExactModalOptions opt;
   opt.max_iterations = 1;
   ExactModal ex(opt);
@@ -401,12 +393,7 @@ TEST(ExactModal, LocatingTheContactOnsetRemovesTheKinkError) {
   const SdofProblem p = SeedSdofProblem(true);
   const SdofReference ref(p, 1.0);
   auto run = [&](bool locate) {
-    Vector om(1), ze(1);
-    om << p.omega_rad_s;
-    ze << p.damping_ratio;
-    SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(om, ze);
-    sys.AddForceTerm(std::make_shared<ConstantForce>(Vector::Constant(1, p.gravity_N)));
-    sys.AddForceTerm(std::make_shared<GapSpring>(0, p.stiffness_N_per_m, p.gap_m));
+    const SecondOrderSystem sys = BuildSdofSystem(p);
     ExactModalOptions opt;
     opt.degree = 3;
     opt.locate_events = locate;
