@@ -34,13 +34,6 @@ void InvertVandermonde(const std::vector<double>& theta, double inv[4][4]) {
     for (int j = 0; j < n; ++j) inv[k][j] = static_cast<double>(a[k][n + j]);
 }
 
-inline void KahanAdd(double& sum, double& lo, double increment) {
-  const double y = increment + lo;
-  const double t = sum + y;
-  lo = y - (t - sum);
-  sum = t;
-}
-
 }  // namespace
 
 void ExactModalOptions::Validate() const {
@@ -177,8 +170,7 @@ void ExactModal::SetAcceleration(State& state) const {
 void ExactModal::EvalNodeForce(double t, int node, double* out) {
   sys_->Force(t, zn_[node], vn_[node], f_buf_);
   if (has_off_) f_buf_.noalias() -= c_off_ * vn_[node];
-  const double* f = f_buf_.data();
-  for (int i = 0; i < n_; ++i) out[i] = f[i];
+  CopyForces(f_buf_.data(), out);
   ++stats_.force_evals;
 }
 
@@ -217,15 +209,18 @@ int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state,
       }
     }
   } else {
-    for (int j = 1; j < N; ++j) std::copy(P(0), P(0) + n_, P(j));
+    for (int j = 1; j < N; ++j) CopyForces(P(0), P(j));
   }
   const double* q0 = state.q.data();
   const double* v0 = state.v.data();
+  const double* qlo = state.q_lo.data();
+  const double* vlo = state.v_lo.data();
+  const bool comp = opt_.compensated;
   for (int it = 1; it <= opt_.max_iterations; ++it) {
     double* p[N];
     for (int l = 0; l < N; ++l) p[l] = P(l);
     // nodal states from the current nodal forces (all of them before any is updated)
-    for (int j = 1; j < N; ++j) {
+    for (int j = 1; j < N - 1; ++j) {
       const NodeWeights* w = &plan.weights[static_cast<size_t>(j - 1) * n_];
       double* zq = zn_[j].data();
       double* zv = vn_[j].data();
@@ -234,6 +229,25 @@ int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state,
         Increment<N>(w[i], q0[i], v0[i], p, i, dz, dv);
         zq[i] = q0[i] + dz;
         zv[i] = v0[i] + dv;
+      }
+      EvalNodeForce(t_begin + theta_[j] * plan.length, j, p_new_.data() + static_cast<size_t>(j) * n_);
+    }
+    {
+      // the last node is the step end: its state, added as Commit will add it, is the
+      // end state accepted when these nodal forces turn out converged
+      const int j = N - 1;
+      const NodeWeights* w = &plan.weights[static_cast<size_t>(j - 1) * n_];
+      double* zq = zn_[j].data();
+      double* zv = vn_[j].data();
+      for (int i = 0; i < n_; ++i) {
+        double dz, dv;
+        Increment<N>(w[i], q0[i], v0[i], p, i, dz, dv);
+        const double yq = comp ? dz + qlo[i] : dz;
+        const double yv = comp ? dv + vlo[i] : dv;
+        yq_[i] = yq;
+        yv_[i] = yv;
+        zq[i] = q_trial_[i] = q0[i] + yq;
+        zv[i] = v_trial_[i] = v0[i] + yv;
       }
       EvalNodeForce(t_begin + theta_[j] * plan.length, j, p_new_.data() + static_cast<size_t>(j) * n_);
     }
@@ -267,12 +281,8 @@ int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state,
 }
 
 void ExactModal::EndState(const Plan& plan, const State& state, Vector& q, Vector& v) {
-  switch (nodes_) {
-    case 1: return EndStateN<1>(plan, state, q, v);
-    case 2: return EndStateN<2>(plan, state, q, v);
-    case 3: return EndStateN<3>(plan, state, q, v);
-    default: return EndStateN<4>(plan, state, q, v);
-  }
+  // m >= 1: SolveStep left the end state of its converged iterate in q_trial_, v_trial_
+  if (nodes_ == 1) EndStateN<1>(plan, state, q, v);
 }
 
 template <int N>
@@ -425,7 +435,7 @@ void ExactModal::Commit(State& state, double t_end) {
     vn_[0] = state.v;
     EvalNodeForce(t_end, 0, P(0));
   } else {
-    std::copy(Pprev(m_), Pprev(m_) + n_, P(0));  // p at theta = 1 starts the next step
+    CopyForces(Pprev(m_), P(0));  // p at theta = 1 starts the next step
   }
 }
 

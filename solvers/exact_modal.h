@@ -88,6 +88,10 @@ class ExactModal final : public Integrator {
   void EvalNodeForce(double t, int node, double* out);
   void SetAcceleration(State& state) const;
   double* P(int node) { return bank_[cur_].data() + static_cast<size_t>(node) * n_; }
+  // n doubles; a plain loop, so that one dof costs no memmove call
+  void CopyForces(const double* from, double* to) const {
+    for (int i = 0; i < n_; ++i) to[i] = from[i];
+  }
   double* Pprev(int node) { return bank_[cur_ ^ 1].data() + static_cast<size_t>(node) * n_; }
   // makes the end state of the last EndState() the state; t_end is its time.
   void Commit(State& state, double t_end);
