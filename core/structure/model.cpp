@@ -1,0 +1,47 @@
+#include "core/structure/model.h"
+
+#include <sstream>
+
+#include "core/verify.h"
+
+namespace rq::structure {
+
+const char* DofName(int dof) {
+  static constexpr const char* kNames[kDofsPerNode] = {"ux", "uy", "uz", "rx", "ry", "rz"};
+  return (dof >= 0 && dof < kDofsPerNode) ? kNames[dof] : "?";
+}
+
+void Model::AddNode(int id, double x, double y, double z) {
+  nodes.push_back({id, Eigen::Vector3d(x, y, z)});
+}
+
+void Model::Fix(int node, std::initializer_list<int> dofs) {
+  Support s{node, {}};
+  for (int d : dofs) {
+    if (d < 0 || d >= kDofsPerNode) {
+      std::ostringstream os;
+      os << "support at node " << node << ": dof " << d << " is not in 0..5";
+      throw InputError(os.str());
+    }
+    s.fixed[d] = true;
+  }
+  supports.push_back(s);
+}
+
+void Model::FixAll(int node) { Fix(node, {kUx, kUy, kUz, kRx, kRy, kRz}); }
+
+double ShearModulus(const Material& m) {
+  std::ostringstream os;
+  if (m.shear_modulus_Pa) {
+    if (*m.shear_modulus_Pa > 0.0) return *m.shear_modulus_Pa;
+    os << "material " << m.id << ": shear modulus must be > 0, got " << *m.shear_modulus_Pa;
+    throw InputError(os.str());
+  }
+  if (m.poisson_ratio && *m.poisson_ratio > -1.0 && *m.poisson_ratio < 0.5)
+    return m.youngs_modulus_Pa / (2.0 * (1.0 + *m.poisson_ratio));
+  os << "material " << m.id << ": needs a shear modulus G > 0 or a Poisson ratio in (-1, 0.5)";
+  if (m.poisson_ratio) os << ", got nu = " << *m.poisson_ratio;
+  throw InputError(os.str());
+}
+
+}  // namespace rq::structure
