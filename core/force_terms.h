@@ -2,6 +2,8 @@
 // spring (the contact element of seed §6.1, Fig. 6).
 #pragma once
 
+#include <functional>
+
 #include "core/second_order_system.h"
 
 namespace rq {
@@ -46,6 +48,25 @@ class GapSpring final : public ForceTerm {
  private:
   int dof_;
   double k_, gap_;
+};
+
+// uniform support excitation as effective loads (Chopra (2012) §13.1):
+//   f += pattern ug''(t),   pattern = -M iota (full model, n) or -phi^T M iota (modal),
+// with iota the influence vector of the excited direction; q is then measured relative
+// to the moving ground. f does not depend on q or v (zero Jacobian).
+class SupportExcitation final : public ForceTerm {
+ public:
+  SupportExcitation(Vector pattern, std::function<double(double)> ground_acceleration_m_s2)
+      : pattern_(std::move(pattern)), ug_(std::move(ground_acceleration_m_s2)) {}
+  std::string Name() const override { return "support_excitation"; }
+  void AddForce(double t, const Vector&, const Vector&, Vector& f) const override {
+    f += pattern_ * ug_(t);
+  }
+  bool HasJacobian() const override { return true; }
+
+ private:
+  Vector pattern_;
+  std::function<double(double)> ug_;
 };
 
 }  // namespace rq
