@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 
@@ -11,6 +12,7 @@
 #include "core/force_terms.h"
 #include "core/modal/modal_analysis.h"
 #include "core/modal/modal_reduction.h"
+#include "core/modal/mode_selection.h"
 #include "core/structure/assembly.h"
 #include "core/structure/sections.h"
 #include "solvers/exact_modal.h"
@@ -162,6 +164,70 @@ TEST(SupportExcitation, ColumnInAllModesByTheExactSchemeMatchesTheFullModelByNew
   // error is below 1e-10. 1e-4 of the peak bounds the difference.
   EXPECT_LE(diff_all, 1e-4 * peak);
   EXPECT_GT(peak, 0.0);
+}
+
+}  // namespace
+}  // namespace rq
+
+namespace rq {
+namespace {
+
+// a simply supported steel beam along x, bending in x-z (uz, ry free), n_el elements
+structure::Model SimplySupported(int n_el, double length) {
+  structure::Model m;
+  structure::Material steel;
+  steel.id = 1;
+  steel.youngs_modulus_Pa = 2.1e11;
+  steel.poisson_ratio = 0.3;
+  steel.density_kg_per_m3 = 7850;
+  m.materials.push_back(steel);
+  m.sections.push_back(structure::RectangleSection(1, 0.3, 0.6));
+  for (int i = 0; i <= n_el; ++i) {
+    m.AddNode(i, length * i / n_el, 0.0, 0.0);
+    m.Fix(i, {structure::kUy, structure::kRx, structure::kRz});
+  }
+  m.Fix(0, {structure::kUx, structure::kUz});
+  m.Fix(n_el, {structure::kUz});
+  for (int e = 0; e < n_el; ++e) m.beams.push_back({e, e, e + 1, 1, 1, Eigen::Vector3d(0, 1, 0)});
+  return m;
+}
+
+TEST(StaticCheck, ReducedMidspanDeflectionOfASimplySupportedBeamFollowsTheModalSeries) {
+  const double length = 8.0;  // one span of the seed's viaduct
+  const structure::AssembledStructure s = structure::Assemble(SimplySupported(20, length));
+  Vector load = Vector::Zero(s.size());
+  const int mid = s.Equation(10, structure::kUz);
+  load[mid] = -1e5;  // 100 kN, a wheel-load scale
+  const double ei = 2.1e11 * 0.3 * std::pow(0.6, 3) / 12.0;
+  const double exact = -1e5 * std::pow(length, 3) / (48 * ei);  // P L^3 / 48 EI
+  modal::ModalOptions mo;
+  mo.n_modes = 1;
+  const modal::Modes first = modal::SolveModes(s.stiffness, s.mass, mo);
+  const modal::StaticCheck one = modal::CheckStaticDeflection(s.stiffness, first, load);
+  // the full model is exact at the nodes for a point load (cubic Hermite beams)
+  EXPECT_NEAR(one.full[mid], exact, 1e-9 * std::fabs(exact));
+  // mode 1 alone carries 96 / pi^4 of the midspan deflection (series of 1/n^4 over odd
+  // n: sin(n pi/2)^2 2/(m L) / omega_n^2); FE frequencies are good to ~1e-5 here
+  EXPECT_NEAR(one.reduced[mid] / exact, 96.0 / std::pow(kPi, 4), 1e-4);
+  EXPECT_NEAR(one.relative_error_at_peak, 1 - 96.0 / std::pow(kPi, 4), 1e-4);
+  // the bending modes below 2 kHz (odd ones load the midspan): the error falls to the
+  // tail of the series, sum over odd n >= 7 of 96/(pi^4 n^4) < 1e-3
+  mo.n_modes = 4;
+  const modal::Modes below = modal::SolveModesBelow(s.stiffness, s.mass, 2000.0, mo);
+  ASSERT_GE(below.size(), 5);
+  EXPECT_LE(below.frequency_hz()[below.size() - 1], 2000.0);
+  const modal::StaticCheck many = modal::CheckStaticDeflection(s.stiffness, below, load);
+  std::printf("static check, 100 kN at midspan of an 8 m beam: 1 mode %.3e, %d modes below "
+              "2 kHz %.3e relative error\n",
+              one.relative_error_at_peak, below.size(), many.relative_error_at_peak);
+  EXPECT_LT(many.relative_error_at_peak, 1e-3);
+  EXPECT_LT(many.relative_error_at_peak, one.relative_error_at_peak / 10);
+}
+
+TEST(StaticCheck, RefusesABadFrequencyLimit) {
+  const structure::AssembledStructure s = structure::Assemble(SimplySupported(4, 8.0));
+  modal::ModalOptions mo;
+  EXPECT_THROW(modal::SolveModesBelow(s.stiffness, s.mass, -1.0, mo), InputError);
 }
 
 }  // namespace
