@@ -73,9 +73,10 @@ class ExactModal final : public Integrator {
     std::vector<NodeWeights> weights;
   };
   void BuildPlan(double length, Plan& plan) const;
-  // integrates one (sub)step of `plan` from (q0, v0) at time t_begin with nodal force
-  // guesses in P_; on return node m of zn_/vn_ holds the end state increment inputs.
-  // returns iterations; throws StepFailure when it does not converge.
+  // iterates one (sub)step of `plan` from `state` at time t_begin: P(0) is p at the
+  // start, P(1..m) are guessed (extrapolated when `predict`) and on return hold the
+  // converged nodal forces; EndState() then gives the end state. returns iterations;
+  // throws StepFailure when it does not converge.
   int SolveStep(const Plan& plan, double t_begin, const State& state, bool predict);
   template <int N>
   static void Increment(const NodeWeights& w, double q0, double v0, const double* const* p,
