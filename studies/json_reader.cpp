@@ -132,6 +132,50 @@ std::optional<JsonObject> JsonObject::OptionalObject(const std::string& key) {
   return Object(key);
 }
 
+std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key, bool required) {
+  read_.insert(key);
+  std::vector<JsonObject> out;
+  if (!Has(key)) {
+    if (required) Fail(key, "an array of objects");
+    return out;
+  }
+  const auto& v = j_->at(key);
+  if (!v.is_array()) Fail(key, "an array of objects");
+  for (size_t i = 0; i < v.size(); ++i)
+    out.emplace_back(v[i], source_, PathOf(key) + "/" + std::to_string(i));
+  return out;
+}
+
+std::vector<double> JsonObject::NumberArray(const std::string& key, int size) {
+  const std::string expected =
+      size < 0 ? std::string("an array of numbers")
+               : "an array of " + std::to_string(size) + " numbers";
+  const auto& v = Get(key, expected.c_str());
+  if (!v.is_array() || (size >= 0 && static_cast<int>(v.size()) != size)) Fail(key, expected);
+  std::vector<double> out;
+  for (const auto& x : v) {
+    if (!x.is_number() || !std::isfinite(x.get<double>())) Fail(key, expected);
+    out.push_back(x.get<double>());
+  }
+  return out;
+}
+
+std::vector<std::string> JsonObject::StringArray(const std::string& key) {
+  const auto& v = Get(key, "an array of strings");
+  if (!v.is_array()) Fail(key, "an array of strings");
+  std::vector<std::string> out;
+  for (const auto& x : v) {
+    if (!x.is_string()) Fail(key, "an array of strings");
+    out.push_back(x.get<std::string>());
+  }
+  return out;
+}
+
+long long JsonObject::RequiredInteger(const std::string& key) {
+  if (!Has(key)) Fail(key, "an integer");
+  return Integer(key, 0);
+}
+
 void JsonObject::Finish() const {
   for (auto it = j_->begin(); it != j_->end(); ++it) {
     if (read_.count(it.key())) continue;

@@ -34,6 +34,14 @@ class JsonObject {
   JsonObject Object(const std::string& key);             // required
   std::optional<JsonObject> OptionalObject(const std::string& key);
 
+  // an array of objects (empty when absent and not required), each with its path.
+  std::vector<JsonObject> ObjectArray(const std::string& key, bool required);
+  // an array of exactly `size` numbers (any size when size < 0).
+  std::vector<double> NumberArray(const std::string& key, int size);
+  // an array of strings.
+  std::vector<std::string> StringArray(const std::string& key);
+  long long RequiredInteger(const std::string& key);
+
   // throws InputError for every key not read.
   void Finish() const;
 

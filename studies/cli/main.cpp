@@ -2,6 +2,7 @@
 //
 //   railquake run STUDY.json --out DIR [--quiet]
 //   railquake verify roundoff --out DIR [--quick] [--quiet]
+//   railquake modes MODEL.json --out DIR [--modes N | --fmax HZ]
 //   railquake bench [--quick]
 //
 // exit status: 0 done, 2 bad input (nothing written), 3 a step failed (what was
@@ -10,6 +11,7 @@
 #include <iostream>
 
 #include "core/verify.h"
+#include "studies/modes_command.h"
 #include "studies/study_runner.h"
 #include "verification/bench_sdof.h"
 #include "verification/roundoff_study.h"
@@ -33,6 +35,14 @@ int main(int argc, char** argv) {
   roundoff->add_flag("--quick", quick, "a shorter matrix (dt down to 1e-6), for tests");
   roundoff->add_flag("--quiet", quiet, "no progress bar");
 
+  rq::ModesRequest modes_req;
+  auto* modes = app.add_subcommand("modes", "natural modes of a structure model file");
+  modes->add_option("model", modes_req.model_file, "model JSON file (docs/model_file.md)")->required();
+  modes->add_option("--out", modes_req.out_dir, "output folder")->required();
+  auto* n_opt = modes->add_option("--modes", modes_req.n_modes, "number of lowest modes (10)");
+  modes->add_option("--fmax", modes_req.f_max_hz, "every mode up to this frequency, Hz")
+      ->excludes(n_opt);
+
   auto* bench = app.add_subcommand("bench", "ns per step of every method on seed §6.1 with contact");
   bench->add_flag("--quick", quick, "fewer steps");
 
@@ -50,6 +60,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) rq::RunStudyFile(study_file, out_dir, quiet);
     if (*roundoff) rq::RunRoundoffStudy(out_dir, quick, quiet);
+    if (*modes) rq::RunModesCommand(modes_req);
     if (*bench) rq::RunSdofBenchmark(std::cout, quick);
   } catch (const rq::InputError& e) {
     std::cerr << "railquake: error: " << e.what() << "\n";

@@ -1,0 +1,146 @@
+// the structure model file and `railquake modes`: a cantilever column read from JSON
+// against the Euler-Bernoulli closed form, the outputs, and the refused models.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result RunCli(const std::string& args) {
+  const std::string cmd = std::string(RAILQUAKE_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int rc = p ? pclose(p) : -1;
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+// a 10 m steel pipe column fixed at its base, n_el beam elements, no added mass
+nlohmann::json Column(int n_el) {
+  nlohmann::json m = {{"model", "structure"},
+                      {"materials", {{{"id", 1}, {"E_Pa", 2.1e11}, {"nu", 0.3}, {"density_kg_per_m3", 7850}}}},
+                      {"sections", {{{"id", 1}, {"shape", "pipe"}, {"d_m", 0.8}, {"t_m", 0.02}}}},
+                      {"supports", {{{"node", 0}, {"fixed", "all"}}}}};
+  for (int i = 0; i <= n_el; ++i)
+    m["nodes"].push_back({{"id", i}, {"xyz_m", {0.0, 0.0, 10.0 * i / n_el}}});
+  for (int e = 0; e < n_el; ++e)
+    m["beams"].push_back({{"id", e}, {"nodes", {e, e + 1}}, {"material", 1}, {"section", 1},
+                          {"reference", {1.0, 0.0, 0.0}}});
+  return m;
+}
+
+class ModesCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("railquake_modes_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const nlohmann::json& j) {
+    const fs::path p = dir_ / "model.json";
+    std::ofstream(p) << j.dump(1);
+    return p.string();
+  }
+  void ExpectRefused(const nlohmann::json& j, const std::string& message) {
+    const fs::path out = dir_ / "out";
+    const Result r = RunCli("modes " + Write(j) + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << "wanted '" << message << "' in: " << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  fs::path dir_;
+};
+
+TEST_F(ModesCli, ColumnFrequenciesMatchTheCantileverClosedForm) {
+  const fs::path out = dir_ / "out";
+  const Result r = RunCli("modes " + Write(Column(20)) + " --out " + out.string() + " --modes 6");
+  ASSERT_EQ(r.status, 0) << r.output;
+  nlohmann::json j;
+  std::ifstream(out / "modes.json") >> j;
+  const auto f = j["frequencies_hz"].get<std::vector<double>>();
+  ASSERT_EQ(f.size(), 6u);
+  for (size_t i = 1; i < f.size(); ++i) EXPECT_GE(f[i], f[i - 1]);
+  // f_n = (beta_n L)^2 / (2 pi L^2) sqrt(E I / (rho A)); the pipe bends alike in x and
+  // y, so modes come in pairs: 1-2 the first bending mode, 3-4 the second
+  const double d = 0.8, t = 0.02, di = d - 2 * t;
+  const double area = std::numbers::pi / 4 * (d * d - di * di);
+  const double inertia = std::numbers::pi / 64 * (std::pow(d, 4) - std::pow(di, 4));
+  const double c = std::sqrt(2.1e11 * inertia / (7850 * area)) / (2 * std::numbers::pi * 100.0);
+  const double f1 = 1.87510407 * 1.87510407 * c, f2 = 4.69409113 * 4.69409113 * c;
+  // 20 Euler-Bernoulli elements: ~1e-6 (mode 1) and ~2e-5 (mode 2) relative; the issue
+  // asks 0.5 %
+  EXPECT_NEAR(f[0], f1, 5e-3 * f1);
+  EXPECT_NEAR(f[1], f1, 5e-3 * f1);
+  EXPECT_NEAR(f[2], f2, 5e-3 * f2);
+  EXPECT_NEAR(f[3], f2, 5e-3 * f2);
+  EXPECT_TRUE(j["effective_mass_kg"].contains("x"));
+  std::ifstream csv(out / "mode_shapes.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "node,dof,mode_1,mode_2,mode_3,mode_4,mode_5,mode_6");
+  std::ifstream vtu(out / "modes.vtu");
+  std::string text((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
+  EXPECT_NE(text.find("Name=\"mode_6\""), std::string::npos);
+  EXPECT_NE(text.find("NumberOfPoints=\"21\" NumberOfCells=\"20\""), std::string::npos);
+}
+
+TEST_F(ModesCli, FmaxKeepsEveryModeUpToTheFrequency) {
+  const fs::path out = dir_ / "out";
+  const Result r = RunCli("modes " + Write(Column(20)) + " --out " + out.string() + " --fmax 60");
+  ASSERT_EQ(r.status, 0) << r.output;
+  nlohmann::json j;
+  std::ifstream(out / "modes.json") >> j;
+  const auto f = j["frequencies_hz"].get<std::vector<double>>();
+  ASSERT_FALSE(f.empty());
+  EXPECT_LE(f.back(), 60.0);
+  // the closed form above puts two bending pairs below 60 Hz (8.0 and 50.0 Hz); the
+  // next modes are torsion (sqrt(G/rho)/(4 L) = 80 Hz) and the third pair (140 Hz)
+  EXPECT_EQ(f.size(), 4u);
+}
+
+TEST_F(ModesCli, UnknownNodeIsRefusedNamingTheBeam) {
+  auto m = Column(4);
+  m["beams"][2]["nodes"] = {2, 99};
+  ExpectRefused(m, "beam 2: node 99");
+}
+
+TEST_F(ModesCli, UnknownKeyIsRefusedWithItsPath) {
+  auto m = Column(4);
+  m["beams"][1]["referense"] = {1.0, 0.0, 0.0};
+  ExpectRefused(m, "/beams/1/referense: unknown key");
+}
+
+TEST_F(ModesCli, BadDofNameIsRefused) {
+  auto m = Column(4);
+  m["supports"][0]["fixed"] = {"ux", "uq"};
+  ExpectRefused(m, "/supports/0/fixed: expected \"all\" or dof names");
+}
+
+TEST_F(ModesCli, UnsupportedStructureIsRefusedBeforeTheEigenSolve) {
+  auto m = Column(4);
+  m.erase("supports");
+  ExpectRefused(m, "rigid-body mode or a mechanism");
+}
+
+}  // namespace
