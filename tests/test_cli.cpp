@@ -1,9 +1,7 @@
 // the command line: a study run against the closed-form reference, and the bad-input
 // cases: status 2, a message naming the JSON path and what was expected, nothing written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,42 +10,17 @@
 #include <sstream>
 #include <string>
 
+#include "tests/cli_runner.h"
 #include "verification/sdof_reference.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output;  // stdout + stderr
-};
+using rq::testing::RunCli;
 
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(RAILQUAKE_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int rc = p ? pclose(p) : -1;
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
-
-class CliTest : public ::testing::Test {
+class CliTest : public rq::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("railquake_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
   static std::string Study(const std::string& integrator, const std::string& extra = "") {
     return R"({ "study": "sdof",
   "system": { "omega_rad_s": 0.6283185307179586, "damping_ratio": 0.1, "gravity_N": 9.8,
@@ -59,21 +32,20 @@ class CliTest : public ::testing::Test {
   void ExpectRefused(const std::string& text, const std::string& message) {
     const std::string f = Write("bad.json", text);
     const fs::path out = dir_ / "out";
-    const Result r = RunCli("run " + f + " --out " + out.string() + " --quiet");
+    const rq::testing::CliResult r = RunCli("run " + f + " --out " + out.string() + " --quiet");
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << "wanted '" << message << "' in: " << r.output;
     EXPECT_FALSE(fs::exists(out)) << "output written for a refused study";
     for (const auto& e : fs::directory_iterator(dir_))
       EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos);
   }
-  fs::path dir_;
 };
 
 TEST_F(CliTest, SdofRunWritesHistoryAndSummaryMatchingTheReference) {
   const std::string f =
       Write("s.json", Study(R"({ "method": "exact", "degree": 3, "dt_s": 1e-4 })"));
   const fs::path out = dir_ / "out";
-  const Result r = RunCli("run " + f + " --out " + out.string() + " --quiet");
+  const rq::testing::CliResult r = RunCli("run " + f + " --out " + out.string() + " --quiet");
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream csv(out / "history.csv");
   std::string header;
@@ -111,7 +83,7 @@ TEST_F(CliTest, EveryMethodRunsTheStudy) {
         R"({ "method": "ida", "rtol": 1e-9, "atol": 1e-12 })"}) {
     const std::string f = Write("s.json", Study(integ));
     const fs::path out = dir_ / "out";
-    const Result r = RunCli("run " + f + " --out " + out.string() + " --quiet");
+    const rq::testing::CliResult r = RunCli("run " + f + " --out " + out.string() + " --quiet");
     EXPECT_EQ(r.status, 0) << integ << "\n" << r.output;
     EXPECT_TRUE(fs::exists(out / "history.csv")) << integ;
     fs::remove_all(out);
@@ -158,7 +130,7 @@ TEST_F(CliTest, DegreeOutOfRangeIsRefused) {
 }
 
 TEST_F(CliTest, MissingFileIsRefused) {
-  const Result r = RunCli("run " + (dir_ / "nope.json").string() + " --out " + (dir_ / "o").string());
+  const rq::testing::CliResult r = RunCli("run " + (dir_ / "nope.json").string() + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("cannot open"), std::string::npos) << r.output;
 }
@@ -173,7 +145,7 @@ TEST_F(CliTest, AFailedStepKeepsWhatWasComputed) {
   const std::string f = Write(
       "s.json", Study(R"({ "method": "exact", "dt_s": 1e-3, "max_iterations": 1 })"));
   const fs::path out = dir_ / "out";
-  const Result r = RunCli("run " + f + " --out " + out.string() + " --quiet");
+  const rq::testing::CliResult r = RunCli("run " + f + " --out " + out.string() + " --quiet");
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
   nlohmann::json s;
@@ -188,7 +160,7 @@ TEST_F(CliTest, AFailedStepKeepsWhatWasComputed) {
 
 TEST_F(CliTest, VerifyRoundoffQuickWritesTheReport) {
   const fs::path out = dir_ / "ro";
-  const Result r = RunCli("verify roundoff --quick --quiet --out " + out.string());
+  const rq::testing::CliResult r = RunCli("verify roundoff --quick --quiet --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "roundoff.md"));
   nlohmann::json j;

@@ -1,10 +1,7 @@
 // the structure model file and `railquake modes`: a cantilever column read from JSON
 // against the Euler-Bernoulli closed form, the outputs, and the refused models.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,24 +10,14 @@
 #include <numbers>
 #include <string>
 
+#include "tests/cli_runner.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output;
-};
-
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(RAILQUAKE_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int rc = p ? pclose(p) : -1;
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
+using rq::testing::RunCli;
+using rq::testing::CliResult;
 
 // a 10 m steel pipe column fixed at its base, n_el beam elements, no added mass
 nlohmann::json Column(int n_el) {
@@ -46,34 +33,21 @@ nlohmann::json Column(int n_el) {
   return m;
 }
 
-class ModesCli : public ::testing::Test {
+class ModesCli : public rq::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("railquake_modes_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const nlohmann::json& j) {
-    const fs::path p = dir_ / "model.json";
-    std::ofstream(p) << j.dump(1);
-    return p.string();
-  }
+  std::string Write(const nlohmann::json& j) { return ScratchDirTest::Write("model.json", j.dump(1)); }
   void ExpectRefused(const nlohmann::json& j, const std::string& message) {
     const fs::path out = dir_ / "out";
-    const Result r = RunCli("modes " + Write(j) + " --out " + out.string());
+    const CliResult r = RunCli("modes " + Write(j) + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << "wanted '" << message << "' in: " << r.output;
     EXPECT_FALSE(fs::exists(out));
   }
-  fs::path dir_;
 };
 
 TEST_F(ModesCli, ColumnFrequenciesMatchTheCantileverClosedForm) {
   const fs::path out = dir_ / "out";
-  const Result r = RunCli("modes " + Write(Column(20)) + " --out " + out.string() + " --modes 6");
+  const CliResult r = RunCli("modes " + Write(Column(20)) + " --out " + out.string() + " --modes 6");
   ASSERT_EQ(r.status, 0) << r.output;
   nlohmann::json j;
   std::ifstream(out / "modes.json") >> j;
@@ -107,7 +81,7 @@ TEST_F(ModesCli, ColumnFrequenciesMatchTheCantileverClosedForm) {
 
 TEST_F(ModesCli, FmaxKeepsEveryModeUpToTheFrequency) {
   const fs::path out = dir_ / "out";
-  const Result r = RunCli("modes " + Write(Column(20)) + " --out " + out.string() + " --fmax 60");
+  const CliResult r = RunCli("modes " + Write(Column(20)) + " --out " + out.string() + " --fmax 60");
   ASSERT_EQ(r.status, 0) << r.output;
   nlohmann::json j;
   std::ifstream(out / "modes.json") >> j;
