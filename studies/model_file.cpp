@@ -41,6 +41,17 @@ std::pair<int, int> TwoNodes(JsonObject& o) {
   return {static_cast<int>(v[0]), static_cast<int>(v[1])};
 }
 
+// the fields every two-node element has: id, nodes, material, section
+template <class Element>
+Element TwoNodeElement(JsonObject& o) {
+  Element e;
+  e.id = Id(o);
+  std::tie(e.node_i, e.node_j) = TwoNodes(o);
+  e.material = Id(o, "material");
+  e.section = Id(o, "section");
+  return e;
+}
+
 st::Section ReadSection(JsonObject& o) {
   const int id = Id(o);
   const std::string shape = o.Choice("shape", {"general", "rectangle", "circle", "pipe"}, "general");
@@ -98,20 +109,11 @@ structure::Model ReadModelFile(const std::string& file) {
   }
   for (auto& o : top.ObjectArray("sections", true)) m.sections.push_back(ReadSection(o));
   for (auto& o : top.ObjectArray("trusses", false)) {
-    st::Truss t;
-    t.id = Id(o);
-    std::tie(t.node_i, t.node_j) = TwoNodes(o);
-    t.material = Id(o, "material");
-    t.section = Id(o, "section");
+    m.trusses.push_back(TwoNodeElement<st::Truss>(o));
     o.Finish();
-    m.trusses.push_back(t);
   }
   for (auto& o : top.ObjectArray("beams", false)) {
-    st::Beam b;
-    b.id = Id(o);
-    std::tie(b.node_i, b.node_j) = TwoNodes(o);
-    b.material = Id(o, "material");
-    b.section = Id(o, "section");
+    st::Beam b = TwoNodeElement<st::Beam>(o);
     b.reference = Vec3(o, "reference");
     o.Finish();
     m.beams.push_back(b);

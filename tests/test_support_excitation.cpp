@@ -79,15 +79,20 @@ TEST(SupportExcitation, OscillatorUnderTheSeedSineMatchesTheClosedForm) {
   EXPECT_LE(err, 1e-10 * peak) << "peak " << peak;
 }
 
-// a 10 m steel pipe column fixed at its base, bending in x-z, 10 beam elements
-structure::Model Column() {
-  structure::Model m;
+// structural steel as material 1
+structure::Material Steel() {
   structure::Material steel;
   steel.id = 1;
   steel.youngs_modulus_Pa = 2.1e11;
   steel.poisson_ratio = 0.3;
   steel.density_kg_per_m3 = 7850;
-  m.materials.push_back(steel);
+  return steel;
+}
+
+// a 10 m steel pipe column fixed at its base, bending in x-z, 10 beam elements
+structure::Model Column() {
+  structure::Model m;
+  m.materials.push_back(Steel());
   m.sections.push_back(structure::PipeSection(1, 0.8, 0.02));
   for (int i = 0; i <= 10; ++i) {
     m.AddNode(i, 0.0, 0.0, 1.0 * i);
@@ -175,12 +180,7 @@ namespace {
 // a simply supported steel beam along x, bending in x-z (uz, ry free), n_el elements
 structure::Model SimplySupported(int n_el, double length) {
   structure::Model m;
-  structure::Material steel;
-  steel.id = 1;
-  steel.youngs_modulus_Pa = 2.1e11;
-  steel.poisson_ratio = 0.3;
-  steel.density_kg_per_m3 = 7850;
-  m.materials.push_back(steel);
+  m.materials.push_back(Steel());
   m.sections.push_back(structure::RectangleSection(1, 0.3, 0.6));
   for (int i = 0; i <= n_el; ++i) {
     m.AddNode(i, length * i / n_el, 0.0, 0.0);
