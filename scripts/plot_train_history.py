@@ -13,40 +13,25 @@ runs with Debian's /usr/bin/python3 and python3-matplotlib; standard library and
 matplotlib only. a missing file or column exits with status 2 naming it.
 """
 
-import argparse
-import csv
-import json
 import os
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from rq_plot_common import fail as common_fail, read_study  # noqa: E402
+
+SCRIPT = "plot_train_history.py"
+
 
 def fail(msg):
-    print("plot_train_history.py: " + msg, file=sys.stderr)
-    sys.exit(2)
+    common_fail(SCRIPT, msg)
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--in", dest="dir", required=True)
-    args = ap.parse_args()
-    hist = os.path.join(args.dir, "history.csv")
-    summ = os.path.join(args.dir, "summary.json")
-    for f in (hist, summ):
-        if not os.path.exists(f):
-            fail(f + " not found")
-    with open(hist, newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
-        fail(hist + ": no samples")
-    head = rows[0]
-    cols = {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(head)}
-    with open(summ) as f:
-        summary = json.load(f)
+    out_dir, cols, head, summary = read_study(SCRIPT)
+    hist = os.path.join(out_dir, "history.csv")
     t = cols["t_s"]
     wheels = [h[: -len("_dy_m")] for h in head if h.endswith("_dy_m")]
     if not wheels:
@@ -91,7 +76,7 @@ def main():
         a.legend(fontsize=7, loc="upper left")
         a.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.dir, "wheels.png"), dpi=110)
+    fig.savefig(os.path.join(out_dir, "wheels.png"), dpi=110)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@
 #include "studies/plot_script.h"
 #include "studies/run_loop.h"
 #include "studies/train_file.h"
+#include "studies/wheel_summary.h"
 #include "studies/wheel_rail_file.h"
 
 namespace rq {
@@ -84,27 +85,6 @@ TrainStudy Parse(const nlohmann::json& root, const std::string& source) {
   top.Finish();
   const double grid = s.integrator.fixed_grid() ? s.integrator.dt_s : 0.0;
   s.every_s = OutputInterval(s.t_end_s, s.every_s, grid, 4000, source);
-  return s;
-}
-
-// what the wheel touches: 0 nothing (lifted or in the air), 1 tread only, 2 flange only
-// (a loaded contact steeper than 20 deg), 3 tread and flange (two-point), 4 the track
-// surface, 5 the surface and a guard, 6 a guard only
-int ContactCode(const contact::WheelOutput& o) {
-  if (o.on_rail_contact) {
-    const bool tread = o.normal_N[0] > 0.0 && o.contact_angle_rad[0] <= 0.35;
-    const bool other_tread = o.normal_N[1] > 0.0 && o.contact_angle_rad[1] <= 0.35;
-    const bool flange = o.flange_contact;
-    if (flange) return (tread || other_tread) ? 3 : 2;
-    return 1;
-  }
-  if (o.surface_contact) return o.guard_contact ? 5 : 4;
-  return o.guard_contact ? 6 : 0;
-}
-
-std::string Sanitize(std::string s) {
-  for (char& c : s)
-    if (c == '.' || c == ' ') c = '_';
   return s;
 }
 
@@ -187,12 +167,7 @@ nlohmann::json RunTrainStudy(const nlohmann::json& root, const std::string& sour
   FILE* csv = std::fopen(stage.File("history.csv").c_str(), "w");
   if (!csv) throw std::runtime_error("cannot write " + stage.File("history.csv").string());
   std::fprintf(csv, "t_s,ug_y_acc_m_s2,ug_z_acc_m_s2");
-  for (int w = 0; w < nw; ++w) {
-    const std::string n = Sanitize(contact.WheelName(w));
-    std::fprintf(csv, ",%s_dy_m,%s_lift_m,%s_z_m,%s_P_N,%s_Q_N,%s_QP,%s_dPP,%s_guard_N,%s_state,%s_contact",
-                 n.c_str(), n.c_str(), n.c_str(), n.c_str(), n.c_str(), n.c_str(), n.c_str(),
-                 n.c_str(), n.c_str(), n.c_str());
-  }
+  for (int w = 0; w < nw; ++w) std::fprintf(csv, "%s", WheelColumns(contact.WheelName(w)).c_str());
   for (size_t c = 0; c < train.cars.size(); ++c)
     std::fprintf(csv, ",car%zu_body_y_m,car%zu_body_roll_rad", c + 1, c + 1);
   std::fprintf(csv, "\n");
@@ -203,14 +178,8 @@ nlohmann::json RunTrainStudy(const nlohmann::json& root, const std::string& sour
     stats.Observe(t, readings);
     events.Observe(t, readings);
     std::fprintf(csv, "%.9g,%.9g,%.9g", t, sys.GroundAcceleration(t, 1), sys.GroundAcceleration(t, 2));
-    for (int w = 0; w < nw; ++w) {
-      const contact::WheelReading& r = readings[w];
-      const double lift = r.state == contact::WheelState::kOnRail ? std::max(0.0, r.output.clearance_m) : 0.0;
-      std::fprintf(csv, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.9g,%d,%d", r.input.dy, lift,
-                   r.input.dz - z_static[w], r.output.vertical_N, r.output.lateral_N,
-                   stats.QOverP(w, r), stats.Unloading(w, r), r.output.guard_N,
-                   static_cast<int>(r.state), ContactCode(r.output));
-    }
+    for (int w = 0; w < nw; ++w)
+      PrintWheelValues(csv, stats, w, readings[w], readings[w].input.dz - z_static[w]);
     const Vector q = sys.Physical(x.q);
     for (const train::CarInfo& c : train.cars)
       std::fprintf(csv, ",%.9g,%.9g", q[c.body_dof[0]], q[c.body_dof[2]]);
@@ -224,45 +193,8 @@ nlohmann::json RunTrainStudy(const nlohmann::json& root, const std::string& sour
   RecordStudyRun(run, state, *integrator, summary);
   summary["setup_s"] = std::chrono::duration<double>(t0 - t_build).count();
   summary["samples"] = samples;
-  std::vector<int> arg;
-  const coupled::WheelPeaks m = stats.Max(&arg);
-  const coupled::Limits& lim = stats.limits();
-  auto who = [&](int k) { return arg[k] >= 0 ? contact.WheelName(arg[k]) : std::string("none"); };
-  summary["max_Q_over_P"] = {{"value", m.q_over_p}, {"limit", lim.q_over_p},
-                             {"exceeded", m.q_over_p > lim.q_over_p}, {"wheel", who(0)},
-                             {"t_s", m.t_q_over_p}};
-  summary["max_unloading_ratio"] = {{"value", m.unloading}, {"limit", lim.unloading_ratio},
-                                    {"exceeded", m.unloading > lim.unloading_ratio},
-                                    {"wheel", who(1)}, {"t_s", m.t_unloading}};
-  summary["max_relative_lateral_displacement_m"] = {
-      {"value", m.abs_dy_m}, {"limit", lim.lateral_displacement_m},
-      {"exceeded", m.abs_dy_m > lim.lateral_displacement_m}, {"wheel", who(2)}, {"t_s", m.t_dy}};
-  summary["max_wheel_lift_m"] = {{"value", m.lift_m}, {"wheel", who(3)}, {"t_s", m.t_lift}};
-  summary["max_guard_force_kN"] = {{"value", m.guard_N / 1e3}, {"wheel", who(4)}, {"t_s", m.t_guard}};
-  summary["derailed_wheels"] = stats.DerailedWheels();
-  summary["deviated"] = stats.Deviated();
-  nlohmann::json per = nlohmann::json::array();
-  for (int w = 0; w < nw; ++w) {
-    const coupled::WheelPeaks& p = stats.peaks()[w];
-    per.push_back({{"wheel", contact.WheelName(w)}, {"static_load_N", stats.static_load(w)},
-                   {"max_Q_over_P", p.q_over_p}, {"max_unloading_ratio", p.unloading},
-                   {"max_abs_dy_m", p.abs_dy_m}, {"max_lift_m", p.lift_m},
-                   {"max_guard_force_N", p.guard_N}, {"max_P_N", p.max_P_N},
-                   {"max_abs_Q_N", p.max_Q_N}});
-  }
-  summary["wheels"] = per;
-  nlohmann::json ev = nlohmann::json::array();
-  std::string ev_csv = "t_s,wheel,event\n";
-  for (const contact::WheelEvent& e : events.events()) {
-    ev.push_back({{"t_s", e.t_s}, {"wheel", e.wheel}, {"what", e.what}});
-    char line[160];
-    std::snprintf(line, sizeof line, "%.9g,%s,%s\n", e.t_s, e.wheel.c_str(), e.what.c_str());
-    ev_csv += line;
-  }
-  summary["events"] = ev;
-  summary["events_total"] = events.total();
-  summary["events_sampled_every_s"] = study.every_s;
-  WriteTextFile(stage.File("events.csv"), ev_csv);
+  AddWheelMaxima(stats, contact, summary);
+  AddWheelEvents(events, study.every_s, stage, summary);
   WriteTextFile(stage.File("summary.json"), summary.dump(2) + "\n");
   std::string why;
   if (RunPlotScript("plot_train_history.py", stage.stage(), &why) != 0 && !quiet)

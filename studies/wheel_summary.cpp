@@ -1,0 +1,94 @@
+#include "studies/wheel_summary.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace rq {
+
+int ContactCode(const contact::WheelOutput& o) {
+  if (o.on_rail_contact) {
+    const bool tread = o.normal_N[0] > 0.0 && o.contact_angle_rad[0] <= 0.35;
+    const bool other_tread = o.normal_N[1] > 0.0 && o.contact_angle_rad[1] <= 0.35;
+    const bool flange = o.flange_contact;
+    if (flange) return (tread || other_tread) ? 3 : 2;
+    return 1;
+  }
+  if (o.surface_contact) return o.guard_contact ? 5 : 4;
+  return o.guard_contact ? 6 : 0;
+}
+
+std::string ColumnName(std::string s) {
+  for (char& c : s)
+    if (c == '.' || c == ' ') c = '_';
+  return s;
+}
+
+std::string WheelColumns(const std::string& wheel) {
+  const std::string n = ColumnName(wheel);
+  std::string out;
+  for (const char* c : {"_dy_m", "_lift_m", "_z_m", "_P_N", "_Q_N", "_QP", "_dPP", "_guard_N",
+                        "_state", "_contact"}) {
+    out += ",";
+    out += n;
+    out += c;
+  }
+  return out;
+}
+
+void PrintWheelValues(FILE* csv, const coupled::WheelStatistics& stats, int w,
+                      const contact::WheelReading& r, double z_m) {
+  const double lift =
+      r.state == contact::WheelState::kOnRail ? std::max(0.0, r.output.clearance_m) : 0.0;
+  std::fprintf(csv, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.9g,%d,%d", r.input.dy, lift, z_m,
+               r.output.vertical_N, r.output.lateral_N, stats.QOverP(w, r), stats.Unloading(w, r),
+               r.output.guard_N, static_cast<int>(r.state), ContactCode(r.output));
+}
+
+void AddWheelMaxima(const coupled::WheelStatistics& stats, const contact::TrackContact& contact,
+                    nlohmann::json& summary) {
+  std::vector<int> arg;
+  const coupled::WheelPeaks m = stats.Max(&arg);
+  const coupled::Limits& lim = stats.limits();
+  auto who = [&](int k) { return arg[k] >= 0 ? contact.WheelName(arg[k]) : std::string("none"); };
+  summary["max_Q_over_P"] = {{"value", m.q_over_p}, {"limit", lim.q_over_p},
+                             {"exceeded", m.q_over_p > lim.q_over_p}, {"wheel", who(0)},
+                             {"t_s", m.t_q_over_p}};
+  summary["max_unloading_ratio"] = {{"value", m.unloading}, {"limit", lim.unloading_ratio},
+                                    {"exceeded", m.unloading > lim.unloading_ratio},
+                                    {"wheel", who(1)}, {"t_s", m.t_unloading}};
+  summary["max_relative_lateral_displacement_m"] = {
+      {"value", m.abs_dy_m}, {"limit", lim.lateral_displacement_m},
+      {"exceeded", m.abs_dy_m > lim.lateral_displacement_m}, {"wheel", who(2)}, {"t_s", m.t_dy}};
+  summary["max_wheel_lift_m"] = {{"value", m.lift_m}, {"wheel", who(3)}, {"t_s", m.t_lift}};
+  summary["max_guard_force_kN"] = {{"value", m.guard_N / 1e3}, {"wheel", who(4)}, {"t_s", m.t_guard}};
+  summary["derailed_wheels"] = stats.DerailedWheels();
+  summary["deviated"] = stats.Deviated();
+  nlohmann::json per = nlohmann::json::array();
+  for (int w = 0; w < contact.num_wheels(); ++w) {
+    const coupled::WheelPeaks& p = stats.peaks()[w];
+    per.push_back({{"wheel", contact.WheelName(w)}, {"static_load_N", stats.static_load(w)},
+                   {"max_Q_over_P", p.q_over_p}, {"max_unloading_ratio", p.unloading},
+                   {"max_abs_dy_m", p.abs_dy_m}, {"max_lift_m", p.lift_m},
+                   {"max_guard_force_N", p.guard_N}, {"max_P_N", p.max_P_N},
+                   {"max_abs_Q_N", p.max_Q_N}});
+  }
+  summary["wheels"] = per;
+}
+
+void AddWheelEvents(const contact::WheelEventLog& events, double every_s, OutputStage& stage,
+                    nlohmann::json& summary) {
+  nlohmann::json ev = nlohmann::json::array();
+  std::string ev_csv = "t_s,wheel,event\n";
+  for (const contact::WheelEvent& e : events.events()) {
+    ev.push_back({{"t_s", e.t_s}, {"wheel", e.wheel}, {"what", e.what}});
+    char line[160];
+    std::snprintf(line, sizeof line, "%.9g,%s,%s\n", e.t_s, e.wheel.c_str(), e.what.c_str());
+    ev_csv += line;
+  }
+  summary["events"] = ev;
+  summary["events_total"] = events.total();
+  summary["events_sampled_every_s"] = every_s;
+  WriteTextFile(stage.File("events.csv"), ev_csv);
+}
+
+}  // namespace rq

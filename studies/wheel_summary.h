@@ -1,0 +1,42 @@
+// studies/wheel_summary.h: what the train and scenario studies write about the wheels: the
+// contact code of history.csv, column names, the maxima of summary.json against their
+// limits, and the events (summary.json and events.csv).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "core/contact/wheel_events.h"
+#include "core/coupled/wheel_statistics.h"
+#include "studies/output_dir.h"
+
+namespace rq {
+
+// what the wheel touches: 0 nothing (lifted or in the air), 1 tread only, 2 flange only
+// (a loaded contact steeper than 20 deg), 3 tread and flange (two-point), 4 the track
+// surface, 5 the surface and a guard, 6 a guard only
+int ContactCode(const contact::WheelOutput& o);
+
+// a wheel name as a CSV column prefix: "car1.ws1.left" -> "car1_ws1_left".
+std::string ColumnName(std::string s);
+
+// the header of a wheel's history.csv columns (leading comma) and one row's values:
+// d_y, lift, vertical displacement z (from `z_static`), P, Q, Q/P, dP/P, guard force, state,
+// contact code.
+std::string WheelColumns(const std::string& wheel);
+void PrintWheelValues(FILE* csv, const coupled::WheelStatistics& stats, int w,
+                      const contact::WheelReading& r, double z_m);
+
+// summary["max_Q_over_P"], ["max_unloading_ratio"], ["max_relative_lateral_displacement_m"],
+// ["max_wheel_lift_m"], ["max_guard_force_kN"] (each {value, limit, exceeded, wheel, t_s}),
+// ["derailed_wheels"], ["deviated"] and the per-wheel table ["wheels"].
+void AddWheelMaxima(const coupled::WheelStatistics& stats, const contact::TrackContact& contact,
+                    nlohmann::json& summary);
+
+// summary["events"] (time-ordered: t_s, wheel, what), ["events_total"],
+// ["events_sampled_every_s"], and DIR/events.csv.
+void AddWheelEvents(const contact::WheelEventLog& events, double every_s, OutputStage& stage,
+                    nlohmann::json& summary);
+
+}  // namespace rq
