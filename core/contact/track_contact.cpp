@@ -19,15 +19,16 @@ std::string TrackContact::WheelName(int w) const {
   return ws_[w / 2].name + (w % 2 == 0 ? ".left" : ".right");
 }
 
-WheelInput TrackContact::Input(int w, const Vector& q, const Vector& v) const {
+WheelInput TrackContact::Input(int w, const Vector& q, const Vector& v,
+                               const RailMotion& rail) const {
   const WheelsetDofs& d = ws_[w / 2];
   const double s = w % 2 == 0 ? 1.0 : -1.0;
   const WheelRail& m = wheel_model(w);
   WheelInput in;
-  in.dy = s * (q[d.y] + m.r0() * q[d.roll]);
-  in.dy_dot = s * (v[d.y] + m.r0() * v[d.roll]);
-  in.dz = q[d.z] + s * m.b() * q[d.roll];
-  in.dz_dot = v[d.z] + s * m.b() * v[d.roll];
+  in.dy = s * (q[d.y] + m.r0() * q[d.roll] - rail.lateral);
+  in.dy_dot = s * (v[d.y] + m.r0() * v[d.roll] - rail.lateral_dot);
+  in.dz = q[d.z] + s * m.b() * q[d.roll] - rail.vertical;
+  in.dz_dot = v[d.z] + s * m.b() * v[d.roll] - rail.vertical_dot;
   in.roll = s * q[d.roll];
   in.roll_dot = s * v[d.roll];
   in.yaw = s * q[d.yaw];

@@ -34,6 +34,14 @@ struct WheelsetDofs {
   int y = -1, z = -1, roll = -1, yaw = -1;
 };
 
+// the rail under a wheel, global axes: the lateral (+y) and vertical (+z) displacement of
+// the rail head relative to the ground and their rates (zero for the fixed rails of this
+// term; the train-structure coupling, core/coupled/train_structure_contact.h, fills them
+// from the structure's modes).
+struct RailMotion {
+  double lateral = 0.0, vertical = 0.0, lateral_dot = 0.0, vertical_dot = 0.0;
+};
+
 struct WheelReading {      // one wheel at one instant
   WheelState state = WheelState::kOnRail;
   WheelInput input;        // rail-local kinematics
@@ -70,9 +78,11 @@ class TrackContact final : public ForceTerm {
   // every wheel's kinematics, forces and flags at (q, v) with `history` (nullptr: virgin).
   void Read(const Vector& q, const Vector& v, const double* history,
             std::vector<WheelReading>& out) const;
+  // wheel w's rail-local kinematics at train state (q, v) over a rail that moves by `rail`:
+  //   dy = s (y + r0 roll - u_rail,y),  dz = z + s b roll - u_rail,z  (rates alike).
+  WheelInput Input(int w, const Vector& q, const Vector& v, const RailMotion& rail = {}) const;
 
  private:
-  WheelInput Input(int w, const Vector& q, const Vector& v) const;
   // adds wheelset i's generalised forces (both wheels) to f.
   void AddWheelset(int i, const Vector& q, const Vector& v, const double* history,
                    Vector& f) const;

@@ -1,0 +1,90 @@
+// core/coupled/train_on_structure.h: a train on the rails of a structure, the seed's
+// coupled system (§5, eq. 8-16) in one modal state x = (eta_t (n_t), eta_s (n_s)):
+//
+//   eta_t'' + C~_t eta_t' + W_t eta_t = phi_t^T (f_g + f_nl + f_c) - phi_t^T M_t iota_t ug''
+//   eta_s'' + C~_s eta_s' + W_s eta_s = phi_s^T f_r              - phi_s^T M_s iota_s ug''
+//
+// frame: both subsystems are measured relative to the moving ground. the structure's
+// piers are fixed to the ground, so its relative motion is driven by -M iota ug'' (Chopra
+// §13.1); the train is not attached to the ground, but in the same accelerating frame every
+// body feels the same inertia load -M iota ug'' (iota: 1 on every body's y, or z, DOF), and
+// the wheel-rail forces depend only on the relative motion of wheel and rail, which is the
+// same in any frame. one frame for both keeps the contact kinematics free of ug itself;
+// absolute accelerations are the relative ones plus ug'' (reported so).
+//
+// the contact f_c and its reaction f_r are one term (train_structure_contact.h). the
+// exact integrator's per-step fixed point over the nodal forces of all n_t + n_s modal
+// equations is the seed's train-structure iteration: it stops when the largest change of
+// a modal force (the unbalanced force between train and structure, N) is below its
+// tolerance; IntegratorStats report the iterations and the final residual.
+//
+// gravity preload: the static state of train on structure (Newton on the coupled modal
+// system, static_equilibrium.h) with the train at its t = 0 position; the run starts there.
+// the structure's own weight is not applied (its static deflection under self-weight is the
+// reference state of a linear structure).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/coupled/rigid_track.h"
+#include "core/coupled/train_structure_contact.h"
+#include "core/modal/modal_analysis.h"
+#include "core/structure/assembly.h"
+#include "core/structure/model.h"
+#include "core/train/train_model.h"
+
+namespace rq::coupled {
+
+// the structure side, reduced by the caller: its modes on the assembled free DOFs and
+// their modal damping.
+struct StructureSide {
+  const structure::Model* model = nullptr;
+  const structure::AssembledStructure* assembled = nullptr;
+  modal::Modes modes;       // mass-normalised, on the free DOFs
+  SparseMatrix damping;     // C~_s (n_s x n_s)
+};
+
+struct TrainOnStructureOptions {
+  std::vector<GroundInput> ground;  // axis 1 y, 2 z; empty: still ground
+  int train_modes = 0;              // 0: all of the train's
+  bool gravity = true;
+  double x_front0_m = 0.0;          // the train's front at t = 0, global x
+  int left_rail_line = -1, right_rail_line = -1;  // RailLine ids (+y and -y rail)
+  double contact_z_m = 0.0;         // rail head above the rail lines' axis
+  double transition_m = 2.5;        // ramp of the structure's share at the line ends
+};
+
+struct TrainOnStructure {
+  train::Train train;
+  std::shared_ptr<const contact::TrackContact> wheels;
+  std::shared_ptr<const TrainStructureContact> coupling;
+  std::unique_ptr<SecondOrderSystem> system;  // modal, n_t + n_s
+  Matrix phi_t;                               // (n_tdof x n_t)
+  Matrix phi_s;                               // (n_free x n_s)
+  int n_t = 0, n_s = 0;
+  int n_rigid_train_modes = 0;
+  int coupling_history_offset = 0;
+  Vector x_static;                            // (n_t + n_s)
+  std::vector<double> static_wheel_load_N;    // per wheel
+  int static_iterations = 0;
+  double static_residual_N = 0.0;
+  std::vector<GroundInput> ground;
+
+  State InitialState(double t0, double h) const;
+  // every wheel and its rail at a state of the system.
+  void Read(const State& s, std::vector<contact::WheelReading>& out,
+            std::vector<RailUnderWheel>* rails = nullptr) const;
+  Vector TrainQ(const Vector& x) const { return phi_t * x.head(n_t); }
+  Vector StructureQ(const Vector& x) const { return phi_s * x.tail(n_s); }
+  double GroundAcceleration(double t, int axis = 1) const;
+};
+
+// builds the coupled system and solves its static state (StepFailure when Newton fails).
+// the structure must outlive the result only through the rail maps, which are copied.
+TrainOnStructure BuildTrainOnStructure(train::Train train,
+                                       std::shared_ptr<const contact::WheelRail> wheel,
+                                       const StructureSide& structure,
+                                       const TrainOnStructureOptions& options);
+
+}  // namespace rq::coupled

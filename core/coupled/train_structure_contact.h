@@ -1,0 +1,127 @@
+// core/coupled/train_structure_contact.h: the wheels of a train on the rails of a
+// structure, both in their own modal coordinates (seed §5, eq. 8-16): one force term of
+// the coupled modal system x = (eta_train (n_t), eta_structure (n_s)).
+//
+// the train's DOFs are q = phi_t eta_t (train_modes.h), the structure's free DOFs
+// u = phi_s eta_s (modal_analysis.h), both measured relative to the moving ground. wheel
+// w of wheelset i runs at x_w(t) = x_front0 + x_rel,i + V t along the track (global x);
+// on the structure, s = x_w - x_line0 is its arc length on its rail line, whose rail-head
+// point (0, z_c) of the section moves by (structure/rail_line.h, eq. 1-2)
+//   u_lat = a_lat(s) . eta_s,   u_vert = a_vert(s) . eta_s    (rows of A phi_s)
+// with the rates  u' = a(s) . eta_s' + V (da/ds) . eta_s  (the moving point's convective
+// part; da/ds by central differences over 1 mm). off the structure (the approach and the
+// departure, s < 0 or s > L) the rails are the ground's: u = 0. over the first and last
+// transition_m of the line the structure's share ramps in, u = r(s) a(s) . eta_s with
+// r = (1 - cos(pi s / T)) / 2, so that a wheel does not meet a step where the rigid approach
+// meets the rail end (an approach slab; documented assumption).
+//
+// the wheel's forces (track_contact.h, rail-local generalised forces o = (q_y, q_z, q_roll,
+// q_yaw)) act on the wheelset, and their reaction on the rail at the same point:
+//   f_t = phi_t^T (Q on y, z, roll, yaw),   f_s = -r (s_side q_y a_lat + q_z a_vert)
+// which is the virtual work of o over the relative coordinates (dy, dz) of the wheel, so
+// action equals reaction. the rail's roll is not coupled (the wheel forces are put at the
+// rail head's centre line: their moment about the rail axis through the contact point's
+// lateral offset, and the rail's twist in the wheel's kinematics, are left out). after
+// derailment the track surface and the guards move with the rail at the wheel's station,
+// and the derailed wheel's forces enter the structure through the rail (the pad between
+// rail and ladder beam, under 1 mm of deformation, is neglected for it).
+//
+// the geometry a(s) depends on t only: each wheel keeps the maps of the last two times it
+// was asked for, so an exact-integrator step evaluates them once per node, whatever the
+// number of iterations. not thread-safe (mutable caches).
+//
+// history: the wheels' states (derailment is for good), as in track_contact.h.
+// Jacobian: o's partials over the wheel's 8 rail-local inputs by central differences, then
+// exactly through the linear maps: J = F^T (D_q G + D_v G_conv),  J_v = F^T D_v G.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/contact/track_contact.h"
+#include "core/second_order_system.h"
+#include "core/structure/rail_line.h"
+
+namespace rq::coupled {
+
+// the rails of one track of the structure.
+struct StructureRails {
+  std::shared_ptr<const structure::RailLineModalMap> left, right;  // +y rail, -y rail
+  double x_line0_m = 0.0;     // global x of s = 0 of both lines
+  double contact_z_m = 0.0;   // the rail-head point above the rail line's axis
+  double transition_m = 2.5;  // ramp at each end (0: none)
+};
+
+// where a wheel is and how its rail moves, at one instant.
+struct RailUnderWheel {
+  double x_m = 0.0;       // global x of the wheel
+  double s_m = 0.0;       // arc length on its rail line
+  double weight = 0.0;    // r(s): 0 off the structure, 1 on it away from the ends
+  contact::RailMotion motion;
+};
+
+class TrainStructureContact final : public ForceTerm {
+ public:
+  // wheels: the train's wheel models and DOF numbering (its speed is V); phi_t (n_tdof x
+  // n_t) the train's modes, q = phi_t eta_t from the undeformed train (the static state is
+  // solved in these coordinates); n_s structure modes after them; x_front0_m the train's front at t = 0; x_rel (per wheelset) the
+  // wheelsets' positions relative to the front (<= 0).
+  TrainStructureContact(std::shared_ptr<const contact::TrackContact> wheels, Matrix phi_t,
+                        int n_structure_modes, StructureRails rails, double x_front0_m,
+                        std::vector<double> x_rel_m);
+
+  std::string Name() const override { return "train_structure_contact"; }
+  void AddForce(double t, const Vector& x, const Vector& v, Vector& f) const override;
+  void AddForceWithHistory(double t, const Vector& x, const Vector& v, const double* history,
+                           Vector& f) const override;
+  bool HasJacobian() const override { return true; }
+  void AddJacobian(double t, const Vector& x, const Vector& v, Triplets& dfdq,
+                   Triplets& dfdv) const override;
+  void AddJacobianWithHistory(double t, const Vector& x, const Vector& v,
+                              const double* history, Triplets& dfdq,
+                              Triplets& dfdv) const override;
+  int HistorySize() const override { return wheels_->num_wheels(); }
+  void InitHistory(double* history) const override;
+  void CommitHistory(double t, const Vector& x, const Vector& v, double* history) const override;
+
+  const contact::TrackContact& wheels() const { return *wheels_; }
+  int n_train_modes() const { return n_t_; }
+  int n_structure_modes() const { return n_s_; }
+  const StructureRails& rails() const { return rails_; }
+  // the train's physical q, v (n_tdof) of a coupled state.
+  Vector TrainQ(const Vector& x) const;
+  Vector TrainV(const Vector& v) const;
+  // every wheel's reading and its rail at (t, x, v) with `history` (nullptr: virgin).
+  void Read(double t, const Vector& x, const Vector& v, const double* history,
+            std::vector<contact::WheelReading>& out, std::vector<RailUnderWheel>* rails) const;
+  // global x of wheel w at t.
+  double WheelX(int w, double t) const { return x_front0_ + x_rel_[w / 2] + speed_ * t; }
+
+ private:
+  struct Geometry {       // wheel w's rail rows at one time
+    double t = 0.0;
+    bool valid = false;
+    double s = 0.0, weight = 0.0;
+    Vector lat, vert;     // (n_s) r a_lat, r a_vert
+    Vector dlat, dvert;   // (n_s) d(r a)/ds
+  };
+  const Geometry& GeometryAt(int w, double t) const;
+  RailUnderWheel Rail(int w, double t, const Vector& x, const Vector& v) const;
+  void Forces(double t, const Vector& x, const Vector& v, const double* history, Vector& f) const;
+  void Jacobian(double t, const Vector& x, const Vector& v, const double* history,
+                Triplets& dfdq, Triplets& dfdv) const;
+
+  std::shared_ptr<const contact::TrackContact> wheels_;
+  Matrix phi_t_;
+  int n_t_ = 0, n_s_ = 0;
+  StructureRails rails_;
+  double x_front0_ = 0.0, speed_ = 0.0;
+  std::vector<double> x_rel_;
+  mutable std::vector<std::array<Geometry, 2>> cache_;  // per wheel, two times
+  mutable std::vector<int> cache_next_;
+  mutable Matrix work_;                                 // 3 x n_s
+  mutable Vector qt_, vt_, ft_;                         // n_tdof scratch
+};
+
+}  // namespace rq::coupled
