@@ -6,6 +6,7 @@
 #include "core/verify.h"
 #include "studies/json_reader.h"
 #include "studies/output_dir.h"
+#include "studies/scenario_study.h"
 #include "studies/sdof_study.h"
 #include "studies/structure_study.h"
 #include "studies/train_study.h"
@@ -16,11 +17,11 @@ void RunStudyFile(const std::string& study_file, const std::string& out_dir, boo
   const nlohmann::json root = ReadJsonFile(study_file);
   if (!root.is_object()) throw InputError(study_file + ": /: expected an object");
   if (!root.contains("study") || !root["study"].is_string())
-    throw InputError(study_file + ": /study: expected one of \"sdof\", \"structure\", \"train\", got " +
+    throw InputError(study_file + ": /study: expected one of \"sdof\", \"structure\", \"train\", \"scenario\", got " +
                      (root.contains("study") ? root["study"].dump() : std::string("nothing (missing)")));
   const std::string kind = root["study"].get<std::string>();
-  if (kind != "sdof" && kind != "structure" && kind != "train")
-    throw InputError(study_file + ": /study: expected one of \"sdof\", \"structure\", \"train\", got \"" +
+  if (kind != "sdof" && kind != "structure" && kind != "train" && kind != "scenario")
+    throw InputError(study_file + ": /study: expected one of \"sdof\", \"structure\", \"train\", \"scenario\", got \"" +
                      kind + "\"");
   // parse before the stage exists: refused input leaves nothing behind
   std::optional<SdofStudy> sdof;
@@ -30,6 +31,7 @@ void RunStudyFile(const std::string& study_file, const std::string& out_dir, boo
   try {
     const auto summary = sdof                  ? RunSdofStudy(*sdof, stage, quiet)
                          : kind == "train" ? RunTrainStudy(root, study_file, stage, quiet)
+                         : kind == "scenario" ? RunScenarioStudy(root, study_file, stage, quiet)
                                            : RunStructureStudy(root, study_file, stage, quiet);
     stage.Commit();
     if (!quiet)
