@@ -359,7 +359,9 @@ nlohmann::json RunScenarioStudy(const nlohmann::json& root, const std::string& s
     std::fprintf(csv, ",car%zu_body_y_m,car%zu_body_roll_rad", c + 1, c + 1);
   std::fprintf(csv, ",iterations_per_step,max_residual_N\n");
   int64_t samples = 0, last_steps = 0, last_iterations = 0;
-  double peak_ug = 0.0, peak_pier = 0.0, t_peak_pier = 0.0;
+  // the pier-top peak also after the first second of shaking (past the start transient)
+  double peak_ug = 0.0, peak_pier = 0.0, t_peak_pier = 0.0, t_onset = -1.0, peak_pier_late = 0.0,
+         peak_ug_late = 0.0;
   const auto on_sample = [&](const State& x) {
     const double t = x.time();
     last_readings = readings;
@@ -368,6 +370,9 @@ nlohmann::json RunScenarioStudy(const nlohmann::json& root, const std::string& s
     events.Observe(t, readings);
     const double ug_y = sys.GroundAcceleration(t, 1), ug_z = sys.GroundAcceleration(t, 2);
     peak_ug = std::max(peak_ug, std::abs(ug_y));
+    if (t_onset < 0.0 && ug_y != 0.0) t_onset = t;
+    const bool late = t_onset >= 0.0 && t >= t_onset + 1.0;
+    if (late) peak_ug_late = std::max(peak_ug_late, std::abs(ug_y));
     std::fprintf(csv, "%.9g,%.9g,%.9g", t, ug_y, ug_z);
     const auto xs = x.q.tail(sys.n_s);
     const bool have_a = x.a.size() == x.q.size();
@@ -386,6 +391,7 @@ nlohmann::json RunScenarioStudy(const nlohmann::json& root, const std::string& s
       peak_pier = pier;
       t_peak_pier = t;
     }
+    if (late) peak_pier_late = std::max(peak_pier_late, pier);
     std::fprintf(csv, ",%.9g", pier);
     for (int w = 0; w < nw; ++w) {
       const coupled::RailUnderWheel& r = rails[w];
@@ -438,7 +444,10 @@ nlohmann::json RunScenarioStudy(const nlohmann::json& root, const std::string& s
                                      {"group", sm.middle_pier_top_group},
                                      {"peak_pier_top_m_s2", peak_pier},
                                      {"t_s", t_peak_pier},
-                                     {"peak_ground_m_s2", peak_ug}};
+                                     {"peak_ground_m_s2", peak_ug},
+                                     {"after_first_second",
+                                      {{"value", peak_ug_late > 0 ? peak_pier_late / peak_ug_late : 0.0},
+                                       {"from_t_s", t_onset >= 0.0 ? t_onset + 1.0 : 0.0}}}};
   AddWheelMaxima(stats, wheels, summary);
   AddWheelEvents(events, study.every_s, stage, summary);
   if (vtk) summary["vtk"] = {{"file", "vtk/scenario.pvd"}, {"frames", vtk->frames()}};

@@ -4,6 +4,7 @@
 //   railquake verify roundoff --out DIR [--quick] [--quiet]
 //   railquake verify structure --out DIR [--quiet]
 //   railquake verify train --out DIR [--quick] [--quiet]
+//   railquake verify scenario --out DIR [--quick] [--quiet]
 //   railquake modes MODEL.json --out DIR [--modes N | --fmax HZ]
 //   railquake bench [--quick]
 //
@@ -16,10 +17,12 @@
 #include "studies/modes_command.h"
 #include "studies/study_runner.h"
 #include "verification/bench_sdof.h"
+#include "verification/bench_scenario.h"
 #include "verification/bench_train.h"
 #include "verification/bench_viaduct.h"
 #include "verification/roundoff_study.h"
 #include "verification/structure_report.h"
+#include "verification/scenario_report.h"
 #include "verification/train_report.h"
 
 int main(int argc, char** argv) {
@@ -49,6 +52,11 @@ int main(int argc, char** argv) {
   train->add_option("--out", out_dir, "output folder")->required();
   train->add_flag("--quick", quick, "shorter runs, for tests");
   train->add_flag("--quiet", quiet, "no progress lines");
+  auto* scenario = verify->add_subcommand(
+      "scenario", "the seed's 6.2 scenario end to end, beside the paper, and against Newmark and IDA");
+  scenario->add_option("--out", out_dir, "output folder")->required();
+  scenario->add_flag("--quick", quick, "the entry window only, shortened, exact and Newmark");
+  scenario->add_flag("--quiet", quiet, "no progress lines");
 
   rq::ModesRequest modes_req;
   auto* modes = app.add_subcommand("modes", "natural modes of a structure model file");
@@ -85,11 +93,17 @@ int main(int argc, char** argv) {
                 << "/train_report.md)\n";
       return 4;
     }
+    if (*scenario && rq::RunScenarioReport(out_dir, quick, quiet) > 0) {
+      std::cerr << "railquake: verify scenario: some checks FAIL (see " << out_dir
+                << "/scenario_report.md)\n";
+      return 4;
+    }
     if (*modes) rq::RunModesCommand(modes_req);
     if (*bench) {
       rq::RunSdofBenchmark(std::cout, quick);
       rq::RunViaductBench(std::cout, quick);
       rq::RunTrainBench(std::cout, quick);
+      rq::RunScenarioBench(std::cout, quick);
     }
   } catch (const rq::InputError& e) {
     std::cerr << "railquake: error: " << e.what() << "\n";

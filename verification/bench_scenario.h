@@ -1,0 +1,13 @@
+// verification/bench_scenario.h: the coupled scenario's cost (part of `railquake bench`):
+// wall seconds per simulated second, steps, iterations and modes of the exact scheme on the
+// seed's §6.2 model (data/studies/paper_scenario.json with the car entering the viaduct),
+// and how the cost grows with the number of cars and of spans.
+#pragma once
+
+#include <ostream>
+
+namespace rq {
+
+void RunScenarioBench(std::ostream& out, bool quick);
+
+}  // namespace rq

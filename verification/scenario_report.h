@@ -1,0 +1,19 @@
+// verification/scenario_report.h: `railquake verify scenario --out DIR`: the seed's §6.2
+// scenario (data/studies/paper_scenario.json) run end to end, beside the paper's reported
+// values, and the same coupled model against the reference integrators:
+//   DIR/main/            the scenario as the file gives it (history, events, summary,
+//                        Fig. 9-13, scenario.png, vtk/scenario.pvd)
+//   DIR/runs/...         the same at half the step; the entry window (the car entering the
+//                        viaduct during the first wave, 1.2 s) by exact, Newmark and IDA
+//   DIR/scenario_report.md, DIR/checks.json
+// quick: the entry window only, 0.6 s, by exact and Newmark (no IDA, no round-off).
+#pragma once
+
+#include <string>
+
+namespace rq {
+
+// returns the number of failed checks.
+int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet);
+
+}  // namespace rq
