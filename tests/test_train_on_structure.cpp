@@ -1,0 +1,435 @@
+// the train on the rails of a flexible structure (core/coupled/train_on_structure.h)
+// against independent answers. the structure is small and built here: two simply
+// supported Euler-Bernoulli beams (the rail lines at y = +-0.75 m, the Shinkansen car's
+// contact half-span), 50 m long, 1 m elements, axial and twist DOFs held, so that ALL its
+// modes can be kept and the modal structure is exact for statics. references:
+//   - the weight of the car, sum m g, and W / 8 per wheel (symmetric, statically
+//     determinate car);
+//   - the full model's static solution K u = f (Eigen SimplicialLDLT on the assembled K)
+//     for the wheel loads at the wheels' stations;
+//   - the closed-form deflection of a simply supported beam under point loads (Hermite
+//     beam elements are exact at the nodes, so the mid-span node is exact);
+//   - the same coupled system integrated by Newmark (average acceleration).
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/contact/profile_presets.h"
+#include "core/contact/wheel_rail_builder.h"
+#include "core/coupled/train_on_structure.h"
+#include "core/modal/modal_analysis.h"
+#include "core/structure/assembly.h"
+#include "core/structure/model.h"
+#include "core/structure/rail_line.h"
+#include "core/train/train_model.h"
+#include "studies/integrator_config.h"
+#include "studies/run_loop.h"
+#include "studies/train_file.h"
+
+namespace rq {
+namespace {
+
+namespace st = structure;
+
+constexpr double kLength = 50.0;     // m, each beam
+constexpr int kElements = 50;        // 1 m elements
+constexpr double kE = 3.0e10;        // Pa
+constexpr double kI = 5.0;           // m^4, both bending planes
+constexpr double kArea = 4.0;        // m^2
+constexpr double kDensity = 2500.0;  // kg/m^3 -> 1e4 kg/m
+constexpr double kHalfSpan = 0.75;   // m
+constexpr int kLeftLine = 1, kRightLine = 2;
+constexpr int kMidNode = kElements / 2;  // node index of x = 25 m
+
+// the slow crossing's step. the exact scheme's fixed point carries the creep forces, whose
+// damping f22 / V grows as the speed falls: at 5 m/s, 5e-4 s still converges (2.5 m/s
+// does not: |dP| = 2.3 kN after 50 iterations at t = 1 ms), 2e-4 s leaves a margin.
+constexpr double kSlowDt = 2e-4;
+// of the peak static mid-span deflection: the beam's inertia under a load moving at V
+// (speed parameter alpha = V / (2 f1 L) = 5 / (2 * 2.43 * 50) = 0.021, amplification of
+// order alpha) and the free vibration started by the run beginning from rest (the moving
+// quasi-static state has u' = V du/dx); both are O(alpha). measured: 0.95 % at 5 m/s,
+// 0.49 % at 2.5 m/s (linear in V, as the inertia effect should be).
+constexpr double kQuasiStaticTol = 0.03;
+
+int NodeId(int line, int i) { return 1000 * line + i; }
+
+st::Model TwoBeams(double i_factor) {
+  st::Model m;
+  st::Material mat;
+  mat.id = 1;
+  mat.youngs_modulus_Pa = kE;
+  mat.poisson_ratio = 0.2;
+  mat.density_kg_per_m3 = kDensity;
+  m.materials.push_back(mat);
+  st::Section sec;
+  sec.id = 1;
+  sec.area_m2 = kArea;
+  sec.iy_m4 = kI * i_factor;
+  sec.iz_m4 = kI * i_factor;
+  sec.j_m4 = 1.0;  // twist held anyway
+  m.sections.push_back(sec);
+  for (int line : {kLeftLine, kRightLine}) {
+    const double y = line == kLeftLine ? kHalfSpan : -kHalfSpan;
+    st::RailLine r;
+    r.id = line;
+    r.name = line == kLeftLine ? "left rail" : "right rail";
+    r.material = 1;
+    r.section = 1;
+    for (int i = 0; i <= kElements; ++i) {
+      const int id = NodeId(line, i);
+      m.AddNode(id, kLength * i / kElements, y, 0.0);
+      r.nodes.push_back(id);
+      // axial and twist held everywhere (they are not loaded), a simple support
+      // (lateral and vertical) at both ends
+      if (i == 0 || i == kElements)
+        m.Fix(id, {st::kUx, st::kUy, st::kUz, st::kRx});
+      else
+        m.Fix(id, {st::kUx, st::kRx});
+    }
+    m.rail_lines.push_back(r);
+  }
+  return m;
+}
+
+// deflection at x of a simply supported EB beam under a downward load P at a (m, + down).
+double SimplySupported(double P, double a, double x) {
+  const double L = kLength, EI = kE * kI;
+  if (x > a) return SimplySupported(P, L - a, L - x);
+  const double b = L - a;
+  return P * b * x * (L * L - b * b - x * x) / (6.0 * L * EI);
+}
+
+struct Structure {
+  st::Model model;
+  st::AssembledStructure assembled;
+  std::unique_ptr<st::RailLineMap> left, right;
+  coupled::StructureSide side;
+  int mid_uz_left = -1, mid_uz_right = -1;
+};
+
+// all modes (n_modes < 0) or the lowest n_modes; modal damping zeta in every mode;
+// i_factor scales both second moments (the closed form is for 1).
+std::unique_ptr<Structure> MakeStructure(int n_modes, double zeta, double i_factor = 1.0) {
+  auto s = std::make_unique<Structure>();
+  s->model = TwoBeams(i_factor);
+  s->assembled = st::Assemble(s->model);
+  s->left = std::make_unique<st::RailLineMap>(s->model, s->assembled, kLeftLine);
+  s->right = std::make_unique<st::RailLineMap>(s->model, s->assembled, kRightLine);
+  modal::ModalOptions o;
+  o.n_modes = n_modes < 0 ? s->assembled.size() : n_modes;
+  s->side.model = &s->model;
+  s->side.assembled = &s->assembled;
+  s->side.modes = modal::SolveModes(s->assembled.stiffness, s->assembled.mass, o);
+  const int n = s->side.modes.size();
+  Triplets c;
+  const Vector omega = s->side.modes.omega();
+  for (int i = 0; i < n; ++i)
+    if (zeta > 0.0) c.emplace_back(i, i, 2.0 * zeta * omega[i]);
+  s->side.damping = SparseMatrix(n, n);
+  s->side.damping.setFromTriplets(c.begin(), c.end());
+  s->mid_uz_left = s->assembled.Equation(NodeId(kLeftLine, kMidNode), st::kUz);
+  s->mid_uz_right = s->assembled.Equation(NodeId(kRightLine, kMidNode), st::kUz);
+  return s;
+}
+
+train::TrainParameters Car(double speed_m_s) {
+  train::TrainParameters p =
+      train::ReadTrainFile(std::string(RAILQUAKE_SOURCE_DIR) + "/data/trains/shinkansen_car.json");
+  p.speed_m_s = speed_m_s;
+  return p;
+}
+
+std::shared_ptr<const contact::WheelRail> Wheel() {
+  static const std::shared_ptr<const contact::WheelRail> w = [] {
+    contact::WheelRailSetup s;
+    s.pair = contact::ShinkansenPair();
+    return contact::BuildWheelRail(s);
+  }();
+  return w;
+}
+
+coupled::TrainOnStructure Build(const Structure& s, double speed_m_s, double x_front0) {
+  coupled::TrainOnStructureOptions o;
+  o.x_front0_m = x_front0;
+  o.left_rail_line = kLeftLine;
+  o.right_rail_line = kRightLine;
+  o.contact_z_m = 0.0;
+  return coupled::BuildTrainOnStructure(train::BuildTrain(Car(speed_m_s)), Wheel(), s.side, o);
+}
+
+// the full model's static solution for vertical wheel loads P_w (N, + pushing down) at
+// arc lengths s_w (even w on the left line, odd on the right).
+// Q_w (optional): the lateral force of wheel w on its rail, + toward the field side
+// (global +y for the left rail, -y for the right one).
+Vector FullStatic(const Structure& s, const std::vector<double>& s_w, const std::vector<double>& P_w,
+                  const std::vector<double>* Q_w = nullptr) {
+  Vector f = Vector::Zero(s.assembled.size());
+  for (size_t w = 0; w < s_w.size(); ++w) {
+    const st::RailLineMap& line = w % 2 == 0 ? *s.left : *s.right;
+    const double lat = Q_w ? (w % 2 == 0 ? 1.0 : -1.0) * (*Q_w)[w] : 0.0;
+    f += line.GeneralizedForce(s_w[w], 0.0, 0.0, {lat, -P_w[w], 0.0});
+  }
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(s.assembled.stiffness);
+  EXPECT_EQ(ldlt.info(), Eigen::Success);
+  return ldlt.solve(f);
+}
+
+// the closed-form mid-span deflection (m, + up) of one line under its wheels' loads.
+double ClosedFormMid(int side, const std::vector<double>& s_w, const std::vector<double>& P_w) {
+  double u = 0.0;
+  for (size_t w = side; w < s_w.size(); w += 2) u -= SimplySupported(P_w[w], s_w[w], 0.5 * kLength);
+  return u;
+}
+
+double WorstW8(const std::vector<double>& P, double W) {
+  double worst = 0.0;
+  for (double p : P) worst = std::max(worst, std::abs(p / (W / 8.0) - 1.0));
+  return worst;
+}
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ---------------------------------------------------------------------------------------
+// 1 + 4: the car at rest, centred on the beams.
+TEST(TrainOnStructure, StaticStateAgainstWeightAndFullModel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto s = MakeStructure(-1, 0.0);
+  const double centre = 0.5 * kLength;
+  const double x_front0 = centre + 12.5;  // the 25 m car's centre at mid-span
+  const coupled::TrainOnStructure t = Build(*s, 0.0, x_front0);
+  const int nw = t.wheels->num_wheels();
+  ASSERT_EQ(nw, 8);
+  ASSERT_EQ(t.n_s, s->assembled.size()) << "all the structure's modes are kept";
+  std::printf("structure: %d free DOFs, %d modes (%.3f .. %.4g Hz); train modes %d; static Newton %d it, residual %.3g N\n",
+              s->assembled.size(), t.n_s, s->side.modes.frequency_hz()[0],
+              s->side.modes.frequency_hz()[t.n_s - 1], t.n_t, t.static_iterations, t.static_residual_N);
+
+  // weight
+  const double W = t.train.total_mass_kg * train::kGravity_m_s2;
+  double sum = 0.0;
+  for (double p : t.static_wheel_load_N) sum += p;
+  const double dev = WorstW8(t.static_wheel_load_N, W);
+  std::printf("static: sum of wheel loads %.9g N, weight %.9g N, rel. error %.3g; worst |P/(W/8) - 1| %.3g\n",
+              sum, W, std::abs(sum / W - 1.0), dev);
+  std::printf("static wheel loads (N), left/right per wheelset:");
+  for (int w = 0; w < nw; ++w) std::printf(" %.3f", t.static_wheel_load_N[w]);
+  std::printf("\n");
+  EXPECT_NEAR(sum / W, 1.0, 1e-9);
+  // on the deflected beam the wheelsets of a truck stand at different rail heights; the
+  // trucks pitch, and the longitudinal primary springs (their x ends held by the locked
+  // x of the wheelsets, 0.145 m below the truck's CG) carry part of the pitch moment, so
+  // the two wheelsets of a truck are not loaded equally: W / 8 holds only on level rails
+  // (checked below on a 1000 times stiffer beam). what symmetry does fix here: left =
+  // right, wheelset 1 = 4 and 2 = 3 (car and beam symmetric about mid-span), W / 2 per truck.
+  const auto& P = t.static_wheel_load_N;
+  double lr = 0.0;
+  for (int i = 0; i < 4; ++i) lr = std::max(lr, std::abs(P[2 * i] - P[2 * i + 1]));
+  const double fa = std::max(std::abs(P[0] - P[6]), std::abs(P[2] - P[4]));
+  const double truck_front = P[0] + P[1] + P[2] + P[3], truck_rear = P[4] + P[5] + P[6] + P[7];
+  std::printf("symmetry: max |left - right| %.3g N, max |ws1 - ws4|, |ws2 - ws3| %.3g N; trucks %.9g and %.9g N of W/2 %.9g N\n",
+              lr, fa, truck_front, truck_rear, W / 2);
+  EXPECT_LT(lr, 1e-9 * W);
+  EXPECT_LT(fa, 1e-7 * W);
+  EXPECT_NEAR(truck_front / (W / 2), 1.0, 1e-7);
+  EXPECT_NEAR(truck_rear / (W / 2), 1.0, 1e-7);
+  EXPECT_LT(dev, 1e-3);
+  {
+    const auto stiff = MakeStructure(-1, 0.0, 1000.0);
+    const coupled::TrainOnStructure ts = Build(*stiff, 0.0, x_front0);
+    double sum_s = 0.0;
+    for (double p : ts.static_wheel_load_N) sum_s += p;
+    const double dev_s = WorstW8(ts.static_wheel_load_N, W);
+    std::printf("1000x stiffer beam: sum rel. error %.3g; worst |P/(W/8) - 1| %.3g (flexible / stiff deviation %.4g)\n",
+                std::abs(sum_s / W - 1.0), dev_s, dev / dev_s);
+    EXPECT_NEAR(sum_s / W, 1.0, 1e-9);
+    EXPECT_LT(dev_s, 1e-6);
+  }
+
+  // where the wheels are: x_front0 + x_rel (independent of the coupling's WheelX)
+  std::vector<contact::WheelReading> r;
+  std::vector<coupled::RailUnderWheel> rails;
+  State st0 = t.InitialState(0.0, 1e-3);
+  t.Read(st0, r, &rails);
+  std::vector<double> s_w(nw), P_w(nw);
+  for (int w = 0; w < nw; ++w) {
+    const double x = x_front0 + t.train.wheelsets[w / 2].x_rel_front_m;
+    EXPECT_NEAR(rails[w].x_m, x, 1e-12);
+    EXPECT_NEAR(t.coupling->WheelX(w, 0.0), x, 1e-12);
+    EXPECT_EQ(rails[w].weight, 1.0) << "wheel " << w << " is away from the transitions";
+    s_w[w] = x;  // the lines start at x = 0
+    P_w[w] = t.static_wheel_load_N[w];
+    EXPECT_NEAR(r[w].output.q_z, P_w[w], 1e-9 * W);
+  }
+
+  // the coupled static deflection vs the full model's K u = f for the vertical loads
+  const Vector u_modal = t.StructureQ(t.x_static);
+  const Vector u_full = FullStatic(*s, s_w, P_w);
+  double err_v = 0.0, max_v = 0.0;
+  for (int eq = 0; eq < s->assembled.size(); ++eq) {
+    const int dof = s->assembled.full_dof[eq] % st::kDofsPerNode;
+    const double e = std::abs(u_modal[eq] - u_full[eq]);
+    if (dof == st::kUz || dof == st::kRy) {  // the vertical plane
+      err_v = std::max(err_v, e);
+      max_v = std::max(max_v, std::abs(u_full[eq]));
+    }
+  }
+  // the lateral plane: the conical treads push the rails apart; nothing vertical in it
+  double lat = 0.0;
+  for (int eq = 0; eq < s->assembled.size(); ++eq) {
+    const int dof = s->assembled.full_dof[eq] % st::kDofsPerNode;
+    if (dof == st::kUy) lat = std::max(lat, std::abs(u_modal[eq]));
+  }
+  // the whole deflection (both planes) with the wheels' lateral forces Q (wheel_rail.h:
+  // + toward the field) put on the rails as well
+  std::vector<double> Q_w(nw);
+  for (int w = 0; w < nw; ++w) Q_w[w] = r[w].output.lateral_N;
+  const Vector u_full2 = FullStatic(*s, s_w, P_w, &Q_w);
+  const double err2 = (u_modal - u_full2).lpNorm<Eigen::Infinity>() / u_full2.lpNorm<Eigen::Infinity>();
+  const int mid_uy_l = s->assembled.Equation(NodeId(kLeftLine, kMidNode), st::kUy);
+  const int mid_uy_r = s->assembled.Equation(NodeId(kRightLine, kMidNode), st::kUy);
+  std::printf("with lateral loads Q (%.2f N per wheel): max |u_modal - u_full| / max |u_full| %.3g over all DOFs; "
+              "mid-span uy coupled left %.6g right %.6g m, full model %.6g / %.6g m\n",
+              Q_w[0], err2, u_modal[mid_uy_l], u_modal[mid_uy_r], u_full2[mid_uy_l], u_full2[mid_uy_r]);
+  EXPECT_LT(err2, 1e-6);
+  const double mid_l = u_modal[s->mid_uz_left], mid_r = u_modal[s->mid_uz_right];
+  const double cf_l = ClosedFormMid(0, s_w, P_w), cf_r = ClosedFormMid(1, s_w, P_w);
+  std::printf("static deflection (vertical plane): max |u_modal - u_full| %.3g m of max |u_full| %.4g m (rel %.3g); "
+              "largest lateral rail displacement %.3g m\n",
+              err_v, max_v, err_v / max_v, lat);
+  std::printf("mid-span uz: coupled left %.9g right %.9g m, full model %.9g m, closed form %.9g / %.9g m\n",
+              mid_l, mid_r, u_full[s->mid_uz_left], cf_l, cf_r);
+  EXPECT_LT(err_v / max_v, 1e-6);
+  EXPECT_NEAR(mid_l / cf_l, 1.0, 1e-6);
+  EXPECT_NEAR(mid_r / cf_r, 1.0, 1e-6);
+
+  // 4: action = reaction. the structure's static nodal forces K u (u = phi_s eta_s, the
+  // coupled state) resolved vertically: the wheels push down with the car's weight.
+  const Vector ku = s->assembled.stiffness * u_modal;
+  double fz = 0.0;
+  for (int eq = 0; eq < s->assembled.size(); ++eq)
+    if (s->assembled.full_dof[eq] % st::kDofsPerNode == st::kUz) fz += ku[eq];
+  std::printf("action = reaction: vertical resultant of K u on the structure %.9g N, -weight %.9g N, rel %.3g\n",
+              fz, -W, std::abs(fz / -W - 1.0));
+  EXPECT_NEAR(fz / -W, 1.0, 1e-6);
+  std::printf("runtime %.2f s\n", Seconds(t0));
+}
+
+
+IntegratorConfig ExactConfig(double dt) {
+  IntegratorConfig c;
+  c.method = "exact";
+  c.dt_s = dt;
+  c.exact.force_rtol = 1e-8;
+  return c;
+}
+
+IntegratorConfig NewmarkConfig(double dt) {
+  IntegratorConfig c;
+  c.method = "newmark";
+  c.dt_s = dt;
+  c.newmark.force_rtol = 1e-8;  // the contact Jacobian is by differences
+  return c;
+}
+
+IntegratorStats RunCoupled(const coupled::TrainOnStructure& t, const IntegratorConfig& cfg, double t_end,
+                    double every, const std::function<void(const State&)>& each) {
+  State s = t.InitialState(0.0, cfg.dt_s);
+  auto integ = MakeIntegrator(cfg);
+  integ->Initialize(*t.system, s);
+  RunOnGrid(*integ, s, WholeSteps(t_end, cfg.dt_s, "t_end"), WholeSteps(every, cfg.dt_s, "every"), each,
+            nullptr);
+  return integ->stats();
+}
+
+// 2: a slow crossing (5 m/s) is quasi-static: at every sample the mid-span deflection is
+// the full model's static one for the wheel loads of that instant at the wheels' stations.
+// the car is on the beams (clear of the 2.5 m transitions) for the whole run.
+TEST(TrainOnStructure, SlowCrossingIsQuasiStatic) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto s = MakeStructure(-1, 0.02);
+  const double V = 5.0, x_front0 = 27.5, t_end = 3.0;
+  const coupled::TrainOnStructure t = Build(*s, V, x_front0);
+  const int nw = t.wheels->num_wheels();
+  std::vector<contact::WheelReading> r;
+  std::vector<coupled::RailUnderWheel> rails;
+  double worst = 0.0, worst_cf = 0.0, peak = 0.0, worst_x = 0.0;
+  int samples = 0;
+  const IntegratorStats stats = RunCoupled(t, ExactConfig(kSlowDt), t_end, 0.5, [&](const State& x) {
+    t.Read(x, r, &rails);
+    std::vector<double> s_w(nw), P_w(nw);
+    for (int w = 0; w < nw; ++w) {
+      const double xw = x_front0 + t.train.wheelsets[w / 2].x_rel_front_m + V * x.time();
+      worst_x = std::max(worst_x, std::abs(rails[w].x_m - xw));
+      EXPECT_EQ(rails[w].weight, 1.0);
+      s_w[w] = rails[w].s_m;
+      P_w[w] = r[w].output.q_z;
+    }
+    const Vector u = t.StructureQ(x.q);
+    const Vector u_full = FullStatic(*s, s_w, P_w);
+    for (int side = 0; side < 2; ++side) {
+      const int eq = side == 0 ? s->mid_uz_left : s->mid_uz_right;
+      const double cf = ClosedFormMid(side, s_w, P_w);
+      peak = std::max(peak, std::abs(u_full[eq]));
+      worst = std::max(worst, std::abs(u[eq] - u_full[eq]));
+      worst_cf = std::max(worst_cf, std::abs(u_full[eq] - cf));
+      if (side == 0)
+        std::printf("t %.2f s  front x %.2f m  loads %.0f..%.0f N  mid uz coupled %.6g m  static %.6g m  closed form %.6g m  diff %.3g%%\n",
+                    x.time(), x_front0 + V * x.time(), *std::min_element(P_w.begin(), P_w.end()),
+                    *std::max_element(P_w.begin(), P_w.end()), u[eq], u_full[eq], cf,
+                    100.0 * (u[eq] - u_full[eq]) / std::abs(u_full[eq]));
+    }
+    ++samples;
+  });
+  std::printf("slow crossing: %d samples, largest |coupled - static| %.3g m of peak %.4g m (%.3g%%); "
+              "|full - closed form| %.3g m; wheel x error %.3g m; %lld steps, %lld iterations, max residual %.3g N; runtime %.2f s\n",
+              samples, worst, peak, 100.0 * worst / peak, worst_cf, worst_x, static_cast<long long>(stats.steps),
+              static_cast<long long>(stats.iterations), stats.max_residual, Seconds(t0));
+  EXPECT_EQ(samples, 7);
+  EXPECT_LT(worst_x, 1e-9);
+  EXPECT_LT(worst_cf, 1e-9 * peak);
+  EXPECT_LT(worst, kQuasiStaticTol * peak);
+}
+
+// 3: a fast crossing (50 m/s) by the exact scheme against Newmark on the same coupled
+// system (the structure's lowest 20 modes here, to keep Newmark's dense Jacobian small).
+TEST(TrainOnStructure, FastCrossingExactAgainstNewmark) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto s = MakeStructure(20, 0.02);
+  const double V = 50.0, x_front0 = 27.5, t_end = 0.35, every = 1e-3;
+  std::vector<double> hist[2];
+  IntegratorStats stats[2];
+  for (int k = 0; k < 2; ++k) {
+    const coupled::TrainOnStructure t = Build(*s, V, x_front0);
+    const Eigen::RowVectorXd row = t.phi_s.row(s->mid_uz_left);
+    const IntegratorConfig cfg = k == 0 ? ExactConfig(1e-4) : NewmarkConfig(1e-4);
+    stats[k] = RunCoupled(t, cfg, t_end, every, [&](const State& x) { hist[k].push_back(row.dot(x.q.tail(t.n_s))); });
+  }
+  ASSERT_EQ(hist[0].size(), hist[1].size());
+  double diff = 0.0, peak = 0.0, lo = 0.0, hi = -1.0;
+  for (size_t i = 0; i < hist[0].size(); ++i) {
+    diff = std::max(diff, std::abs(hist[0][i] - hist[1][i]));
+    peak = std::max(peak, std::abs(hist[1][i]));
+    lo = std::min(lo, hist[1][i]);
+    hi = std::max(hi, hist[1][i]);
+  }
+  std::printf("fast crossing, mid-span uz over %zu samples: exact vs Newmark largest diff %.3g m of peak %.4g m (%.3g%%); "
+              "range %.5g .. %.5g m; exact %lld it, Newmark %lld it; runtime %.2f s\n",
+              hist[0].size(), diff, peak, 100.0 * diff / peak, lo, hi,
+              static_cast<long long>(stats[0].iterations), static_cast<long long>(stats[1].iterations), Seconds(t0));
+  EXPECT_LT(diff, 1e-4 * peak);
+}
+
+}  // namespace
+}  // namespace rq
