@@ -1,6 +1,7 @@
 #include "verification/scenario_report.h"
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -71,6 +72,7 @@ struct RoundOffRow {
 struct Results {
   bool quick = false;
   Run main, half, w_exact, w_newmark, w_ida;
+  std::vector<Run> sensitivity;  // the main run with one assumed parameter changed
   bool have_half = false, have_ida = false;
   std::vector<RoundOffRow> roundoff;
   double roundoff_t0 = 0.0, roundoff_window = 0.0;
@@ -311,6 +313,24 @@ std::string ConvergenceTable(const Results& r) {
   return md.str();
 }
 
+std::string SensitivityTable(const Results& r) {
+  if (r.sensitivity.empty()) return "Not run in --quick mode.\n";
+  std::ostringstream md;
+  md << "The scenario with one assumed parameter changed at a time (the seed gives none of "
+        "them):\n\n| run | pier-top ratio | max lift (mm) | max abs d_y (mm) | max Q/P | derailed | "
+        "max guard force (kN) |\n|---|---|---|---|---|---|---|\n";
+  std::vector<const Run*> runs{&r.main};
+  for (const Run& x : r.sensitivity) runs.push_back(&x);
+  for (const Run* x : runs) {
+    const nlohmann::json& s = x->summary;
+    md << "| " << (x == &r.main ? std::string("as the file gives it") : x->what) << " | "
+       << F(Value(s, "pier_top_accel_ratio")) << " | " << F(1e3 * Value(s, "max_wheel_lift_m")) << " | "
+       << F(1e3 * Value(s, "max_relative_lateral_displacement_m")) << " | " << F(Value(s, "max_Q_over_P"))
+       << " | " << s["derailed_wheels"].size() << " wheels | " << F(Value(s, "max_guard_force_kN")) << " |\n";
+  }
+  return md.str();
+}
+
 std::string RoundOffTable(const Results& r) {
   if (r.roundoff.empty()) return "Not run in --quick mode.\n";
   std::ostringstream md;
@@ -346,6 +366,22 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet) {
     h["output"]["vtk_every_s"] = 0.0;
     r.half = RunVariant("half", "dt / 2", h, out / "runs" / "exact_half_dt", quiet);
     r.have_half = true;
+    // the assumed parameters the outcome is most sensitive to
+    struct Variant { const char* name; const char* what; std::function<void(nlohmann::json&)> set; };
+    const std::vector<Variant> variants = {
+        {"transition_8m", "rail transition onto the viaduct 8 m (one span) instead of 2.5 m",
+         [](nlohmann::json& j) { j["structure"]["transition_m"] = 8.0; }},
+        {"taper_0_5s", "the sine with a 0.5 s cosine taper at each end",
+         [](nlohmann::json& j) { j["ground_motion"]["sine"]["taper_s"] = 0.5; }},
+        {"amplitude_8", "input amplitude 8 m/s^2 instead of 5.4",
+         [](nlohmann::json& j) { j["ground_motion"]["sine"]["amplitude_m_s2"] = 8.0; }},
+    };
+    for (const Variant& v : variants) {
+      nlohmann::json j = base;
+      j["output"]["vtk_every_s"] = 0.0;
+      v.set(j);
+      r.sensitivity.push_back(RunVariant(v.name, v.what, j, out / "runs" / v.name, quiet));
+    }
   }
   const nlohmann::json w = Window(base, quick ? 0.6 : 1.2);
   r.w_exact = RunVariant("window_exact", "exact m1, dt 1e-4 s", w, out / "runs" / "window_exact", quiet);
@@ -368,6 +404,7 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet) {
       {"the seed's §6.2 beside railquake", [&r] { return PaperTable(r); }},
       {"the same model by the reference integrators", [&r] { return IntegratorTable(r); }},
       {"convergence in dt", [&r] { return ConvergenceTable(r); }},
+      {"sensitivity to the assumed parameters", [&r] { return SensitivityTable(r); }},
       {"round-off at dt = 1e-5 ... 1e-7 on the full model", [&r] { return RoundOffTable(r); }},
   };
   return RunChecksReport("The seed's §6.2 scenario: a Shinkansen car on the viaduct during the 1 Hz earthquake",
