@@ -301,9 +301,8 @@ TEST(VtkBoxMesh, CornersAtZeroAnglesAndAfterAQuarterTurnInYaw) {
 
 // --- the structure ------------------------------------------------------------------------
 
-// a small model with one of each drawn member (and a spring and a link, not drawn).
-st::Model SmallModel() {
-  st::Model m;
+// material 1 (steel) and section 1 (a 0.2 x 0.3 m rectangle) of the models below.
+void AddSteelAndSection(st::Model& m) {
   st::Material mat;
   mat.id = 1;
   mat.youngs_modulus_Pa = 2.1e11;
@@ -311,6 +310,12 @@ st::Model SmallModel() {
   mat.density_kg_per_m3 = 7850;
   m.materials.push_back(mat);
   m.sections.push_back(st::RectangleSection(1, 0.2, 0.3));
+}
+
+// a small model with one of each drawn member (and a spring and a link, not drawn).
+st::Model SmallModel() {
+  st::Model m;
+  AddSteelAndSection(m);
   // a solid cube 0..1, its top face a shell, a beam and a truss off it, a rail line
   const double cube[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
                              {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
@@ -388,13 +393,7 @@ TEST(VtkNodeDisplacementMap, RigidLinkSlaveFollowsItsMasterUnderARotation) {
   // a cantilever along x fixed at node 0, tip node 2, node 100 one metre beyond the tip
   // along y, rigidly linked to it.
   st::Model m;
-  st::Material mat;
-  mat.id = 1;
-  mat.youngs_modulus_Pa = 2.1e11;
-  mat.poisson_ratio = 0.3;
-  mat.density_kg_per_m3 = 7850;
-  m.materials.push_back(mat);
-  m.sections.push_back(st::RectangleSection(1, 0.2, 0.3));
+  AddSteelAndSection(m);
   for (int i = 0; i <= 2; ++i) m.AddNode(i, 2.0 * i, 0, 0);
   m.beams.push_back({1, 0, 1, 1, 1, Vector3d(0, 1, 0)});
   m.beams.push_back({2, 1, 2, 1, 1, Vector3d(0, 1, 0)});

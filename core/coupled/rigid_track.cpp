@@ -12,6 +12,19 @@
 namespace rq::coupled {
 namespace {
 
+int HistoryOffset(const SecondOrderSystem& sys, const ForceTerm* term) {
+  int offset = 0;
+  for (const auto& t : sys.force_terms()) {
+    const ForceTerm* inner = t.get();
+    if (auto* p = dynamic_cast<const modal::ProjectedTerm*>(inner)) inner = &p->term();
+    if (inner == term) return offset;
+    offset += t->HistorySize();
+  }
+  throw InternalError("the contact term is not in the system");
+}
+
+}  // namespace
+
 std::vector<contact::WheelsetDofs> WheelsetDofsOf(const train::Train& t) {
   std::vector<contact::WheelsetDofs> out;
   for (const train::WheelsetInfo& w : t.wheelsets) {
@@ -26,18 +39,21 @@ std::vector<contact::WheelsetDofs> WheelsetDofsOf(const train::Train& t) {
   return out;
 }
 
-int HistoryOffset(const SecondOrderSystem& sys, const ForceTerm* term) {
-  int offset = 0;
-  for (const auto& t : sys.force_terms()) {
-    const ForceTerm* inner = t.get();
-    if (auto* p = dynamic_cast<const modal::ProjectedTerm*>(inner)) inner = &p->term();
-    if (inner == term) return offset;
-    offset += t->HistorySize();
+void CheckWheelFitsTrain(const train::Train& train, const contact::WheelRail& wheel) {
+  for (const train::WheelsetInfo& w : train.wheelsets) {
+    // the wheel model's arm b comes from the wheelset geometry (flange-back spacing and
+    // tape line); the train file's contact_half_span_m must agree with it within 5 mm
+    if (std::abs(w.contact_half_span_m - wheel.b()) > 5e-3 ||
+        std::abs(w.radius_m - wheel.r0()) > 1e-3) {
+      std::ostringstream os;
+      os << "wheelset " << w.axle + 1 << " of car " << w.car + 1 << " has contact half-span "
+         << w.contact_half_span_m << " m and radius " << w.radius_m
+         << " m; the wheel-rail model was built for " << wheel.b() << " m and " << wheel.r0()
+         << " m (one wheel model serves every wheel; they must agree within 5 mm and 1 mm)";
+      throw InputError(os.str());
+    }
   }
-  throw InternalError("the contact term is not in the system");
 }
-
-}  // namespace
 
 GroundInput GroundInput::Sine(const excitation::SineWave& w, int axis) {
   return {axis, [w](double t) { return w.Acceleration(t); }};
@@ -70,19 +86,7 @@ TrainOnRigidTrack BuildTrainOnRigidTrack(train::Train train,
                                          std::shared_ptr<const contact::WheelRail> wheel,
                                          const RigidTrackOptions& options) {
   RQ_VERIFY(wheel != nullptr, "no wheel model");
-  for (const train::WheelsetInfo& w : train.wheelsets) {
-    // the wheel model's arm b comes from the wheelset geometry (flange-back spacing and
-    // tape line); the train file's contact_half_span_m must agree with it within 5 mm
-    if (std::abs(w.contact_half_span_m - wheel->b()) > 5e-3 ||
-        std::abs(w.radius_m - wheel->r0()) > 1e-3) {
-      std::ostringstream os;
-      os << "wheelset " << w.axle + 1 << " of car " << w.car + 1 << " has contact half-span "
-         << w.contact_half_span_m << " m and radius " << w.radius_m
-         << " m; the wheel-rail model was built for " << wheel->b() << " m and " << wheel->r0()
-         << " m (one wheel model serves every wheel; they must agree within 5 mm and 1 mm)";
-      throw InputError(os.str());
-    }
-  }
+  CheckWheelFitsTrain(train, *wheel);
   TrainOnRigidTrack out;
   out.ground = options.ground;
   for (const GroundInput& g : options.ground)

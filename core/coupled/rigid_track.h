@@ -65,6 +65,12 @@ struct TrainOnRigidTrack {
   std::vector<GroundInput> ground;
 };
 
+// the contact's numbering of the train's wheelsets ("car1.ws1", its y, z, roll, yaw DOFs).
+std::vector<contact::WheelsetDofs> WheelsetDofsOf(const train::Train& train);
+// throws InputError when a wheelset's contact half-span or radius differs from the one wheel
+// model's (by more than 5 mm or 1 mm): one wheel model serves every wheel.
+void CheckWheelFitsTrain(const train::Train& train, const contact::WheelRail& wheel);
+
 // builds the system, solves the static state (throws StepFailure when Newton fails).
 // wheel: the one wheel model both sides use (each in its mirrored rail-local frame).
 TrainOnRigidTrack BuildTrainOnRigidTrack(train::Train train,

@@ -11,20 +11,6 @@
 namespace rq::coupled {
 namespace {
 
-std::vector<contact::WheelsetDofs> WheelsetDofsOf(const train::Train& t) {
-  std::vector<contact::WheelsetDofs> out;
-  for (const train::WheelsetInfo& w : t.wheelsets) {
-    contact::WheelsetDofs d;
-    d.name = "car" + std::to_string(w.car + 1) + ".ws" + std::to_string(w.axle + 1);
-    d.y = w.dof[0];
-    d.z = w.dof[1];
-    d.roll = w.dof[2];
-    d.yaw = w.dof[3];
-    out.push_back(d);
-  }
-  return out;
-}
-
 int RailLineIndex(const structure::Model& m, int id, const char* which) {
   for (size_t i = 0; i < m.rail_lines.size(); ++i)
     if (m.rail_lines[i].id == id) return static_cast<int>(i);
@@ -67,16 +53,7 @@ TrainOnStructure BuildTrainOnStructure(train::Train train,
   RQ_VERIFY(st.damping.rows() == n_s && st.damping.cols() == n_s,
             "the structure's modal damping is " << st.damping.rows() << " x " << st.damping.cols()
                                                 << ", expected " << n_s << " x " << n_s);
-  for (const train::WheelsetInfo& w : train.wheelsets)
-    if (std::abs(w.contact_half_span_m - wheel->b()) > 5e-3 ||
-        std::abs(w.radius_m - wheel->r0()) > 1e-3) {
-      std::ostringstream os;
-      os << "wheelset " << w.axle + 1 << " of car " << w.car + 1 << " has contact half-span "
-         << w.contact_half_span_m << " m and radius " << w.radius_m
-         << " m; the wheel-rail model was built for " << wheel->b() << " m and " << wheel->r0()
-         << " m (they must agree within 5 mm and 1 mm)";
-      throw InputError(os.str());
-    }
+  CheckWheelFitsTrain(train, *wheel);
   for (const GroundInput& g : options.ground)
     RQ_VERIFY(g.axis == 1 || g.axis == 2, "ground motion along y (1) or z (2), got axis " << g.axis);
 
