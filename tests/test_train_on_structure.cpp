@@ -142,10 +142,12 @@ std::unique_ptr<Structure> MakeStructure(int n_modes, double zeta, double i_fact
   return s;
 }
 
-train::TrainParameters Car(double speed_m_s) {
+train::TrainParameters Car(double speed_m_s, int cars = 1) {
   train::TrainParameters p =
       train::ReadTrainFile(std::string(RAILQUAKE_SOURCE_DIR) + "/data/trains/shinkansen_car.json");
   p.speed_m_s = speed_m_s;
+  const train::CarParameters car = p.cars.front();
+  p.cars.assign(cars, car);
   return p;
 }
 
@@ -158,13 +160,15 @@ std::shared_ptr<const contact::WheelRail> Wheel() {
   return w;
 }
 
-coupled::TrainOnStructure Build(const Structure& s, double speed_m_s, double x_front0) {
+coupled::TrainOnStructure Build(const Structure& s, double speed_m_s, double x_front0,
+                                int cars = 1, double transition_m = 2.5) {
   coupled::TrainOnStructureOptions o;
   o.x_front0_m = x_front0;
   o.left_rail_line = kLeftLine;
   o.right_rail_line = kRightLine;
   o.contact_z_m = 0.0;
-  return coupled::BuildTrainOnStructure(train::BuildTrain(Car(speed_m_s)), Wheel(), s.side, o);
+  o.transition_m = transition_m;
+  return coupled::BuildTrainOnStructure(train::BuildTrain(Car(speed_m_s, cars)), Wheel(), s.side, o);
 }
 
 // the full model's static solution for vertical wheel loads P_w (N, + pushing down) at
@@ -429,6 +433,67 @@ TEST(TrainOnStructure, FastCrossingExactAgainstNewmark) {
               hist[0].size(), diff, peak, 100.0 * diff / peak, lo, hi,
               static_cast<long long>(stats[0].iterations), static_cast<long long>(stats[1].iterations), Seconds(t0));
   EXPECT_LT(diff, 1e-4 * peak);
+}
+
+// two coupled cars (50 m) at rest on the 50 m beams, no transition: the 16 static wheel
+// loads carry the two cars' weight, and the beams' deflection is the full model's static
+// solution for those loads.
+TEST(TrainOnStructure, TwoCarsAtRestAgainstWeightAndFullModel) {
+  const auto s = MakeStructure(-1, 0.0);
+  const coupled::TrainOnStructure t = Build(*s, 0.0, 49.0, 2, 0.0);
+  const int nw = t.wheels->num_wheels();
+  ASSERT_EQ(nw, 16);
+  const double W = t.train.total_mass_kg * train::kGravity_m_s2;
+  double sum = 0.0;
+  for (double p : t.static_wheel_load_N) sum += p;
+  std::printf("two cars: sum of 16 wheel loads %.9g N, weight %.9g N, rel. error %.3g\n", sum, W,
+              std::abs(sum / W - 1.0));
+  EXPECT_NEAR(sum / W, 1.0, 1e-9);
+  std::vector<double> s_w;
+  for (int w = 0; w < nw; ++w) s_w.push_back(t.coupling->WheelX(w, 0.0));
+  // the wheels' lateral forces too: at rest there is no creep, but the tread's contact angle
+  // gives each wheel's normal force a lateral component
+  std::vector<contact::WheelReading> r;
+  t.coupling->Read(0.0, t.x_static, Vector::Zero(t.x_static.size()), nullptr, r, nullptr);
+  std::vector<double> q_w;
+  for (const auto& x : r) q_w.push_back(x.output.lateral_N);
+  const Vector u_full = FullStatic(*s, s_w, t.static_wheel_load_N, &q_w);
+  const Vector u = t.StructureQ(t.x_static);
+  const double err = (u - u_full).cwiseAbs().maxCoeff() / u_full.cwiseAbs().maxCoeff();
+  std::printf("two cars: structure deflection against the full model, rel. error %.3g\n", err);
+  EXPECT_LT(err, 1e-6);
+}
+
+// a car entering from the approach: at t = 0 every wheel is on the rigid approach (x < 0),
+// so the static loads are those of rigid track (W / 8 each: the car is symmetric) and the
+// structure is undeflected; once it has run onto the beam, the beam carries it.
+TEST(TrainOnStructure, EntersFromTheApproach) {
+  const auto s = MakeStructure(60, 0.02);
+  const coupled::TrainOnStructure t = Build(*s, 50.0, -1.0);
+  const double W = t.train.total_mass_kg * train::kGravity_m_s2;
+  EXPECT_LT(WorstW8(t.static_wheel_load_N, W), 1e-9);
+  EXPECT_EQ(t.StructureQ(t.x_static).cwiseAbs().maxCoeff(), 0.0);
+  // 0.7 s at 50 m/s: the front reaches 34 m, the whole car is on the beam
+  ExactModalOptions eo;
+  eo.force_rtol = 1e-8;
+  ExactModal ex(eo);
+  State st = t.InitialState(0.0, 1e-4);
+  ex.Initialize(*t.system, st);
+  ex.AdvanceTo(st, 7000);
+  std::vector<contact::WheelReading> r;
+  std::vector<coupled::RailUnderWheel> rails;
+  t.Read(st, r, &rails);
+  double on = 0.0, load = 0.0;
+  for (size_t w = 0; w < r.size(); ++w) {
+    on += rails[w].weight;
+    load += r[w].output.vertical_N;
+  }
+  std::printf("entered: sum of r(s) over the wheels %.3f (8 on the structure), wheel loads %.6g N "
+              "(weight %.6g N), mid-span deflection %.3g m\n",
+              on, load, W, t.StructureQ(st.q)[s->mid_uz_left]);
+  EXPECT_DOUBLE_EQ(on, 8.0);
+  EXPECT_LT(t.StructureQ(st.q)[s->mid_uz_left], -1e-3);  // the beam carries the car
+  EXPECT_NEAR(load / W, 1.0, 0.1);                        // dynamic, within 10 %
 }
 
 }  // namespace
