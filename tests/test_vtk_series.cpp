@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -219,12 +218,20 @@ TEST(VtkSeriesWriter, PvdListsEveryFrameWithItsTime) {
   EXPECT_EQ(w.frames(), 3);
   const std::string pvd = ReadFile(dir.path() / "nested" / "run.pvd");
   EXPECT_NE(pvd.find("type=\"Collection\""), std::string::npos);
-  const std::regex dataset(R"re(<DataSet timestep="([^"]*)"[^>]*file="([^"]*)")re");
+  // every <DataSet timestep="..." ... file="..."/> in order (plain string search: std::regex
+  // trips GCC 12's -Wmaybe-uninitialized inside libstdc++ in the sanitizer build)
+  const auto attribute = [](const std::string& tag, const std::string& name) {
+    const std::string key = name + "=\"";
+    const size_t a = tag.find(key);
+    if (a == std::string::npos) return std::string();
+    const size_t b = tag.find('"', a + key.size());
+    return tag.substr(a + key.size(), b - a - key.size());
+  };
   std::vector<double> listed;
-  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), dataset);
-       it != std::sregex_iterator(); ++it) {
-    listed.push_back(std::stod((*it)[1]));
-    const std::string file = (*it)[2];
+  for (size_t at = pvd.find("<DataSet "); at != std::string::npos; at = pvd.find("<DataSet ", at + 1)) {
+    const std::string tag = pvd.substr(at, pvd.find('>', at) - at);
+    listed.push_back(std::stod(attribute(tag, "timestep")));
+    const std::string file = attribute(tag, "file");
     EXPECT_TRUE(fs::exists(dir.path() / "nested" / file)) << file;
     EXPECT_EQ(file, "run_0000" + std::to_string(listed.size() - 1) + ".vtu");
   }
