@@ -47,7 +47,7 @@ Run RunVariant(const std::string& name, const std::string& what, const nlohmann:
     OutputStage stage(dir);
     WriteTextFile(stage.File("study.json"), root.dump(2) + "\n");
     try {
-      RunScenarioStudy(root, kStudy, stage, true);
+      RunScenarioStudy(root, kStudy, stage, quiet);
     } catch (const StepFailure&) {
     }
     stage.Commit();
