@@ -22,7 +22,8 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // steel on steel, E = 2.1e11 Pa, nu = 0.3: E* = E / (2 (1 - nu^2)).
 constexpr double kEStar = 2.1e11 / (2.0 * (1.0 - 0.09));
 
-// independent answer: the surface displacement under the ellipsoidal pressure
+// independent answer, verification::HertzIntegrals (contact_checks.h, shared with
+// `railquake verify train`): the surface displacement under the ellipsoidal pressure
 // p0 sqrt(1 - x^2/a^2 - y^2/b^2) is the classical potential (Love 1929; Johnson 1985 §3.7)
 //   u_z = (p0 a b / (2 E*)) int_0^inf [1 - x^2/(a^2+w) - y^2/(b^2+w)] dw / Delta(w),
 //   Delta = sqrt((a^2+w)(b^2+w) w),
@@ -30,28 +31,6 @@ constexpr double kEStar = 2.1e11 / (2.0 * (1.0 - 0.09));
 // s = sqrt(ab), each integral is over t in [0, pi/2] of a smooth, even, pi-periodic
 // function, where the trapezoid rule converges geometrically; 4000 panels are far
 // past convergence (checked: 2000 panels agree to 1e-15). no elliptic integral used.
-struct Quadrature {
-  double delta, A, B;
-};
-
-Quadrature HertzIntegrals(double a, double b, double p0) {
-  const double s = std::sqrt(a * b);
-  const int n = 4000;
-  const double h = 0.5 * kPi / n;
-  double i0 = 0.0, ia = 0.0, ib = 0.0;
-  for (int i = 0; i <= n; ++i) {
-    const double t = i * h;
-    const double c2 = std::cos(t) * std::cos(t), s2 = std::sin(t) * std::sin(t);
-    const double pa = a * a * c2 + s * s * s2, pb = b * b * c2 + s * s * s2;
-    const double g = 2.0 * s / std::sqrt(pa * pb);
-    const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
-    i0 += wgt * g;
-    ia += wgt * g * c2 / pa;
-    ib += wgt * g * c2 / pb;
-  }
-  const double c = p0 * a * b / (2.0 * kEStar);
-  return {c * i0 * h, c * ia * h, c * ib * h};
-}
 
 TEST(Hertz, CombinedModulusSteel) {
   EXPECT_NEAR(CombinedModulus({}, {}) / kEStar, 1.0, 4 * kEps);
@@ -125,7 +104,8 @@ TEST(Hertz, WheelOnRailAgainstQuadrature) {
   const HertzContact h(c);
   for (double n_kN : {70.0, 100.0}) {
     const HertzState s = h.AtForce(n_kN * 1e3);
-    const Quadrature q = HertzIntegrals(s.a_m, s.b_m, s.max_pressure_Pa);
+    const verification::HertzQuadrature q =
+        verification::HertzIntegrals(s.a_m, s.b_m, s.max_pressure_Pa, kEStar);
     std::printf("  wheel 0.46 m / rail crown 0.3 m, N = %.0f kN: a = %.4f mm, b = %.4f mm, "
                 "delta = %.5f mm, p0 = %.1f MPa; quadrature A/A = %.15f, B/B = %.15f, "
                 "delta/delta = %.15f\n",

@@ -23,29 +23,6 @@ Check Make(const std::string& group, const std::string& name, const std::string&
   return Check{group, name, ref, computed, expected, limit, absolute, unit};
 }
 
-// trapezoid quadrature of the Hertz potential integrals (see tests/test_hertz.cpp):
-// delta, A, B from a, b, p0 with no elliptic integral.
-void HertzIntegrals(double a, double b, double p0, double e_star, double* delta, double* A,
-                    double* B) {
-  const double s = std::sqrt(a * b);
-  const int n = 4000;
-  const double h = 0.5 * kPi / n;
-  double i0 = 0.0, ia = 0.0, ib = 0.0;
-  for (int i = 0; i <= n; ++i) {
-    const double t = i * h;
-    const double c2 = std::cos(t) * std::cos(t), s2 = std::sin(t) * std::sin(t);
-    const double pa = a * a * c2 + s * s * s2, pb = b * b * c2 + s * s * s2;
-    const double g = 2.0 * s / std::sqrt(pa * pb);
-    const double w = (i == 0 || i == n) ? 0.5 : 1.0;
-    i0 += w * g;
-    ia += w * g * c2 / pa;
-    ib += w * g * c2 / pb;
-  }
-  const double c = p0 * a * b / (2.0 * e_star) * h;
-  *delta = c * i0;
-  *A = c * ia;
-  *B = c * ib;
-}
 
 // the strip solution of the simplified theory for pure longitudinal creep, Hertzian
 // bound (tests/test_creep.cpp StripSolution explains it): closed form per strip, eta by
@@ -89,8 +66,8 @@ Checks HertzChecks() {
     const ct::Curvatures c = ct::WheelOnStraightRail(0.46, 0.0, 1.0 / 0.3);
     const ct::HertzContact h(c);
     const ct::HertzState s = h.AtForce(1e5);
-    double d, A, B;
-    HertzIntegrals(s.a_m, s.b_m, s.max_pressure_Pa, e_star, &d, &A, &B);
+    const HertzQuadrature q = HertzIntegrals(s.a_m, s.b_m, s.max_pressure_Pa, e_star);
+    const double d = q.delta, A = q.A, B = q.B;
     const std::string ref = "trapezoid quadrature of the Hertz potential (4000 panels)";
     out.push_back(Make(g, "wheel 0.46 / crown 0.3 m, 100 kN: A from a, b, p0", ref, A,
                        c.A_1_per_m, 1e-12, "1/m"));
@@ -219,6 +196,25 @@ Checks CreepChecks() {
     out.push_back(d);
   }
   return out;
+}
+
+HertzQuadrature HertzIntegrals(double a, double b, double p0, double e_star) {
+  const double s = std::sqrt(a * b);
+  const int n = 4000;
+  const double h = 0.5 * kPi / n;
+  double i0 = 0.0, ia = 0.0, ib = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * h;
+    const double c2 = std::cos(t) * std::cos(t), s2 = std::sin(t) * std::sin(t);
+    const double pa = a * a * c2 + s * s * s2, pb = b * b * c2 + s * s * s2;
+    const double g = 2.0 * s / std::sqrt(pa * pb);
+    const double w = (i == 0 || i == n) ? 0.5 : 1.0;
+    i0 += w * g;
+    ia += w * g * c2 / pa;
+    ib += w * g * c2 / pb;
+  }
+  const double c = p0 * a * b / (2.0 * e_star) * h;
+  return {c * i0, c * ia, c * ib};
 }
 
 Checks ContactChecks() {

@@ -7,6 +7,15 @@
 
 namespace rq::verification {
 
+// the Hertz potential integrals by the trapezoid rule, with no elliptic integral (an
+// independent answer for core/contact/hertz.h; the derivation is in tests/test_hertz.cpp):
+// the approach delta (m) and the relative curvatures A, B (1/m) that the ellipsoidal
+// pressure p0 (Pa) over the semi-axes a, b (m) implies, for the combined modulus E* (Pa).
+struct HertzQuadrature {
+  double delta = 0.0, A = 0.0, B = 0.0;
+};
+HertzQuadrature HertzIntegrals(double a, double b, double p0, double e_star);
+
 // Hertz: the sphere closed form; the wheel r = 0.46 m on a 0.3 m rail crown at 100 kN
 // against an independent trapezoid quadrature of the Hertz potential integrals (A, B
 // and the approach given back); N(delta(N)) = N; the line-contact limit; the table fast

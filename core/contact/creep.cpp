@@ -57,17 +57,27 @@ double ShenHedrickElkinsFactor(double beta) {
   return 1.0 / beta;
 }
 
-CreepResult ShenHedrickElkinsCreep(const CreepInput& in) {
+namespace {
+
+// linear theory, then Fx, Fy and Mz scaled by factor(|F| / mu N) (1 at beta -> 0); no
+// force at all where mu N is 0.
+CreepResult Saturate(const CreepInput& in, double (*factor)(double)) {
   CreepResult r = LinearCreep(in);
   const double f = std::hypot(r.fx_N, r.fy_N);
   if (f == 0.0) return r;
   const double limit = in.friction * in.normal_force_N;
-  const double eps = limit > 0.0 ? ShenHedrickElkinsFactor(f / limit) : 0.0;
-  r.fx_N *= eps;
-  r.fy_N *= eps;
-  r.mz_Nm *= eps;
-  r.saturation = eps;
+  const double k = limit > 0.0 ? factor(f / limit) : 0.0;
+  r.fx_N *= k;
+  r.fy_N *= k;
+  r.mz_Nm *= k;
+  r.saturation = k;
   return r;
+}
+
+}  // namespace
+
+CreepResult ShenHedrickElkinsCreep(const CreepInput& in) {
+  return Saturate(in, ShenHedrickElkinsFactor);
 }
 
 double PolachFactor(double beta) {
@@ -77,18 +87,7 @@ double PolachFactor(double beta) {
   return (2.0 / std::numbers::pi) * (e / (1.0 + e * e) + std::atan(e)) / beta;
 }
 
-CreepResult PolachCreep(const CreepInput& in) {
-  CreepResult r = LinearCreep(in);
-  const double f = std::hypot(r.fx_N, r.fy_N);
-  if (f == 0.0) return r;
-  const double limit = in.friction * in.normal_force_N;
-  const double k = limit > 0.0 ? PolachFactor(f / limit) : 0.0;
-  r.fx_N *= k;
-  r.fy_N *= k;
-  r.mz_Nm *= k;
-  r.saturation = k;
-  return r;
-}
+CreepResult PolachCreep(const CreepInput& in) { return Saturate(in, PolachFactor); }
 
 CreepResult CreepForces(const CreepInput& in, CreepModel model, const FastsimOptions& options) {
   switch (model) {
