@@ -12,48 +12,27 @@ runs with Debian's /usr/bin/python3 and python3-matplotlib; standard library and
 matplotlib only. a missing file or column exits with status 2 naming it.
 """
 
-import argparse
-import csv
-import json
 import os
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
+from rq_plot_common import column, read_study  # noqa: E402
+
+SCRIPT = "plot_structure_history.py"
 MAX_CHANNELS = 6
 
 
-def fail(msg):
-    print("plot_structure_history.py: " + msg, file=sys.stderr)
-    sys.exit(2)
-
-
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--in", dest="dir", required=True)
-    args = ap.parse_args()
-    hist = os.path.join(args.dir, "history.csv")
-    if not os.path.exists(hist):
-        fail(hist + " not found")
-    with open(hist, newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
-        fail(hist + ": no samples")
-    head = rows[0]
-    cols = {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(head)}
+    out_dir, cols, head, s = read_study(SCRIPT, need_summary=False)
     for key in ("t_s", "ug_acc_m_s2"):
-        if key not in cols:
-            fail(hist + ": no column " + key)
+        column(SCRIPT, cols, key)
     chans = [h[: -len("_a_abs")] for h in head if h.endswith("_a_abs")]
     chans = [c for c in chans if c.split("_")[-1] in ("ux", "uy", "uz")][:MAX_CHANNELS]
     title = ""
-    summ = os.path.join(args.dir, "summary.json")
-    if os.path.exists(summ):
-        with open(summ) as f:
-            s = json.load(f)
+    if s:
         title = "{} ({}), {} free DOFs".format(os.path.basename(s.get("model", "")),
                                               s.get("integrator", ""), s.get("free_dofs", "?"))
     t = cols["t_s"]
@@ -71,7 +50,7 @@ def main():
     if title:
         ax1.set_title(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.dir, "history.png"), dpi=110)
+    fig.savefig(os.path.join(out_dir, "history.png"), dpi=110)
 
 
 if __name__ == "__main__":

@@ -14,14 +14,15 @@ def fail(script, msg):
     sys.exit(2)
 
 
-def read_study(script):
-    """Parses --in DIR and returns (dir, columns {name: [floats]}, header, summary)."""
+def read_study(script, need_summary=True):
+    """Parses --in DIR and returns (dir, columns {name: [floats]}, header, summary); the
+    summary is {} when it is not needed and not there."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--in", dest="dir", required=True)
     args = ap.parse_args()
     hist = os.path.join(args.dir, "history.csv")
     summ = os.path.join(args.dir, "summary.json")
-    for f in (hist, summ):
+    for f in (hist, summ) if need_summary else (hist,):
         if not os.path.exists(f):
             fail(script, f + " not found")
     with open(hist, newline="") as f:
@@ -30,8 +31,10 @@ def read_study(script):
         fail(script, hist + ": no samples")
     head = rows[0]
     cols = {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(head)}
-    with open(summ) as f:
-        summary = json.load(f)
+    summary = {}
+    if os.path.exists(summ):
+        with open(summ) as f:
+            summary = json.load(f)
     return args.dir, cols, head, summary
 
 
