@@ -30,9 +30,9 @@ GroundRecordDescription ParseRecord(JsonObject& r, const std::string& source,
   GroundRecordDescription d;
   d.source = source;
   d.json_path = path;
-  const std::filesystem::path f = r.String("file");
+  const std::string f = r.String("file");
   if (f.empty()) r.Fail("file", "a file name");
-  d.file = (f.is_absolute() ? f : std::filesystem::path(source).parent_path() / f).string();
+  d.file = PathRelativeTo(source, f);
   d.format = r.Choice("format", {"at2", "knet", "text"});
   if (d.format == "text") {
     const long long c = r.Integer("column", 1);

@@ -1,6 +1,7 @@
 #include "studies/json_reader.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -214,6 +215,11 @@ nlohmann::json ReadJsonFile(const std::string& file) {
        << e.what() << ")";
     throw InputError(os.str());
   }
+}
+
+std::string PathRelativeTo(const std::string& source, const std::string& file) {
+  const std::filesystem::path f(file);
+  return (f.is_absolute() ? f : std::filesystem::path(source).parent_path() / f).string();
 }
 
 }  // namespace rq

@@ -61,4 +61,8 @@ class JsonObject {
 // parses a file into JSON; throws InputError (with line and column) when it is not.
 nlohmann::json ReadJsonFile(const std::string& file);
 
+// a file named in the study file `source`: as given when absolute, else relative to the
+// study file's folder.
+std::string PathRelativeTo(const std::string& source, const std::string& file);
+
 }  // namespace rq

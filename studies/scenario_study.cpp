@@ -28,11 +28,6 @@ namespace rq {
 namespace st = structure;
 namespace {
 
-std::string Relative(const std::string& source, const std::string& f) {
-  const std::filesystem::path p(f);
-  return (p.is_absolute() ? p : std::filesystem::path(source).parent_path() / p).string();
-}
-
 int DofOf(JsonObject& o, const std::string& key) {
   const std::string d = o.Choice(key, {"ux", "uy", "uz", "rx", "ry", "rz"});
   const char* names[] = {"ux", "uy", "uz", "rx", "ry", "rz"};
@@ -48,7 +43,7 @@ ScenarioStudy ParseScenarioStudy(const nlohmann::json& root, const std::string& 
   ScenarioStudy s;
   s.source = source;
   top.Choice("study", {"scenario"});
-  s.train_file = Relative(source, top.String("train"));
+  s.train_file = PathRelativeTo(source, top.String("train"));
   if (top.Has("speed_km_h")) s.speed_m_s = top.NonNegativeNumber("speed_km_h", 0.0) / 3.6;
   {
     JsonObject start = top.Object("start");
@@ -60,12 +55,12 @@ ScenarioStudy ParseScenarioStudy(const nlohmann::json& root, const std::string& 
     if (str.Has("viaduct") == str.Has("model"))
       str.Fail("viaduct", "exactly one of \"viaduct\" (a viaduct file) and \"model\" (a model file)");
     if (str.Has("viaduct")) {
-      s.viaduct_file = Relative(source, str.String("viaduct"));
+      s.viaduct_file = PathRelativeTo(source, str.String("viaduct"));
       const long long t = str.Integer("track", 1);
       if (t < 1) str.Fail("track", "a track number >= 1");
       s.track = static_cast<int>(t);
     } else {
-      s.model_file = Relative(source, str.String("model"));
+      s.model_file = PathRelativeTo(source, str.String("model"));
       s.left_rail_line = static_cast<int>(str.RequiredInteger("left_rail_line"));
       s.right_rail_line = static_cast<int>(str.RequiredInteger("right_rail_line"));
     }

@@ -57,12 +57,7 @@ StructureStudy Parse(const nlohmann::json& root, const std::string& source) {
   JsonObject top(root, source, "");
   StructureStudy s;
   top.Choice("study", {"structure"});
-  {
-    const std::filesystem::path model = top.String("model");
-    s.model_file = (model.is_absolute() ? model
-                                        : std::filesystem::path(source).parent_path() / model)
-                       .string();
-  }
+  s.model_file = PathRelativeTo(source, top.String("model"));
   if (top.Has("reduction") && root["reduction"].is_string()) {
     top.Choice("reduction", {"none"});
     s.reduction = StructureStudy::Reduction::kNone;

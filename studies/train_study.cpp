@@ -40,10 +40,7 @@ TrainStudy Parse(const nlohmann::json& root, const std::string& source) {
   JsonObject top(root, source, "");
   TrainStudy s;
   top.Choice("study", {"train"});
-  {
-    const std::filesystem::path f = top.String("train");
-    s.train_file = (f.is_absolute() ? f : std::filesystem::path(source).parent_path() / f).string();
-  }
+  s.train_file = PathRelativeTo(source, top.String("train"));
   if (top.Has("speed_km_h")) s.speed_m_s = top.NonNegativeNumber("speed_km_h", 0.0) / 3.6;
   s.wheel_rail = ParseWheelRailSetup(top, source);
   if (auto g = top.OptionalObject("ground_motion")) {
