@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "railquake_config.h"
 #include "core/excitation/ground_motion.h"
 #include "studies/io/record_readers.h"
 #include "core/excitation/sine_wave.h"
@@ -557,7 +558,7 @@ TEST(GroundMotionFile, RefusesWithTheJsonPath) {
 // ../shared/data/records, from the source tree or the working folder; empty when absent
 fs::path RecordsDir() {
   for (const fs::path& p :
-       {fs::path(__FILE__).parent_path() / ".." / ".." / "shared" / "data" / "records",
+       {fs::path(RAILQUAKE_SOURCE_DIR) / ".." / "shared" / "data" / "records",
         fs::path("/work/shared/data/records")})
     if (fs::is_directory(p)) return p;
   return {};

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "railquake_config.h"
 #include "core/contact/contact_geometry.h"
 #include "studies/io/profile_io.h"
 #include "core/contact/profile_presets.h"
@@ -205,7 +206,7 @@ TEST(Profiles, JsonDescriptionAndItsRefusals) {
                                                      {"jis60_1in40.json", Jis60Rail()},
                                                      {"shinkansen_arc.json", ShinkansenArcWheel()}};
   for (const auto& [f, ref] : presets) {
-    const fs::path path = fs::path(__FILE__).parent_path().parent_path() / "data/profiles" / f;
+    const fs::path path = fs::path(RAILQUAKE_SOURCE_DIR) / "data/profiles" / f;
     if (!fs::exists(path)) continue;  // source tree not at hand
     const Profile q = LoadProfileJson(path.string());
     for (double y = std::max(q.YMin(), ref.YMin()); y <= std::min(q.YMax(), ref.YMax()); y += 1e-4)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "railquake_config.h"
 #include "core/static_equilibrium.h"
 #include "core/train/relief_damper.h"
 #include "core/train/train_modes.h"
@@ -23,7 +24,7 @@ using verification::ShinkansenCar;
 using verification::ShinkansenTrain;
 
 std::string DataFile(const char* name = "shinkansen_car.json") {
-  return (std::filesystem::path(__FILE__).parent_path() / ".." / "data" / "trains" / name)
+  return (std::filesystem::path(RAILQUAKE_SOURCE_DIR) / "data" / "trains" / name)
       .string();
 }
 
