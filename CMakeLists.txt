@@ -108,6 +108,30 @@ function(railquake_layer_sources layer out)
   set(${out} ${srcs} PARENT_SCOPE)
 endfunction()
 
+# unity build (RAILQUAKE_UNITY, on by default): the sources of a layer are compiled a few at a
+# time in one translation unit, which parses Eigen, nlohmann_json and the standard headers
+# once a batch instead of once a file (docs/build.md: the full build's CPU time with and
+# without). the sources below define file-local names (anonymous namespaces, using-
+# declarations) that clash with a neighbour's and are compiled on their own; a new clash is a
+# compile error ("redefinition of ... {anonymous}::..."): rename it, or add the file here.
+option(RAILQUAKE_UNITY "Unity build of the libraries and the tests" ON)
+set(RAILQUAKE_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit (0: a whole library in one)")
+set(RAILQUAKE_UNITY_SKIP)
+if(RAILQUAKE_UNITY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # a class of one source that holds a type of its anonymous namespace: fine in the source,
+  # but g++ warns once the source is #included into a unity file
+  add_compile_options(-Wno-subobject-linkage)
+endif()
+function(railquake_unity target)
+  if(RAILQUAKE_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON
+                          UNITY_BUILD_BATCH_SIZE ${RAILQUAKE_UNITY_BATCH})
+  endif()
+endfunction()
+foreach(f ${RAILQUAKE_UNITY_SKIP})
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/${f} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endforeach()
+
 add_library(railquake_mpi OBJECT ${PROJECT_SOURCE_DIR}/studies/batch/mpi_executor.cpp)
 target_include_directories(railquake_mpi PRIVATE ${PROJECT_SOURCE_DIR}
                            ${PROJECT_BINARY_DIR}/generated)
@@ -125,6 +149,7 @@ foreach(layer ${RAILQUAKE_LAYERS})
     list(APPEND srcs $<TARGET_OBJECTS:railquake_mpi>)
   endif()
   add_library(railquake_${layer} STATIC ${srcs})
+  railquake_unity(railquake_${layer})
   target_include_directories(railquake_${layer} PUBLIC ${PROJECT_SOURCE_DIR}
                              ${PROJECT_BINARY_DIR}/generated)
   target_link_libraries(railquake_${layer} PUBLIC ${below})

@@ -5,6 +5,7 @@
 #include <Eigen/SparseCore>
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace rq {
@@ -14,5 +15,7 @@ using Matrix = Eigen::MatrixXd;
 using SparseMatrix = Eigen::SparseMatrix<double>;  // column major
 using Triplet = Eigen::Triplet<double>;
 using Triplets = std::vector<Triplet>;
+
+inline constexpr double kPi = std::numbers::pi;
 
 }  // namespace rq

@@ -10,10 +10,10 @@ namespace rq {
 namespace {
 
 // CVODE's default Newton convergence coefficient (CORTES).
-constexpr double kNewtonCoefficient = 0.1;
+constexpr double kCvodeNewtonCoefficient = 0.1;
 
 // how the messages name this adapter
-const sundials::SolverNames kNames{"cvode", "CVODE", &CVodeGetReturnFlagName};
+const sundials::SolverNames kCvodeNames{"cvode", "CVODE", &CVodeGetReturnFlagName};
 
 struct CvodeMemDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
@@ -105,7 +105,7 @@ void Cvode::Impl::EvalRhs(double t, const double* yd, double* ydot) {
 }
 
 void Cvode::Impl::EvalAcceleration(double t) {
-  sundials::EvalAcceleration(kNames.id, *sys, mass, t, q, v, hist.history(), f, rhs, acc,
+  sundials::EvalAcceleration(kCvodeNames.id, *sys, mass, t, q, v, hist.history(), f, rhs, acc,
                              force_evals);
 }
 
@@ -127,11 +127,11 @@ void Cvode::Impl::EvalJacobian(double t, const double* yd, SUNMatrix j) {
   if (dfdv.nonZeros() > 0) sundials::AddBlock(mass.Solve(dfdv), n, n, 1.0, jac_triplets);
   jac.resize(2 * n, 2 * n);
   jac.setFromTriplets(jac_triplets.begin(), jac_triplets.end());
-  sundials::WriteJacobian(kNames, opt.sparse, jac, j, pattern, ls.get());
+  sundials::WriteJacobian(kCvodeNames, opt.sparse, jac, j, pattern, ls.get());
 }
 
 void Cvode::Impl::Check(int flag, const char* call) const {
-  sundials::CheckCall(kNames, flag, call, log);
+  sundials::CheckCall(kCvodeNames, flag, call, log);
 }
 
 void Cvode::Impl::ApplyStepLimits(double h) {
@@ -158,7 +158,7 @@ void Cvode::Impl::Create(double t0, const State& state) {
   Check(CVodeSetUserData(mem.get(), this), "CVodeSetUserData");
   if (opt.fixed_step) {
     Check(CVodeWFtolerances(mem.get(), &Impl::FixedStepWeights), "CVodeWFtolerances");
-    Check(CVodeSetNonlinConvCoef(mem.get(), kNewtonCoefficient * sundials::kFixedStepWeightScale),
+    Check(CVodeSetNonlinConvCoef(mem.get(), kCvodeNewtonCoefficient * sundials::kFixedStepWeightScale),
           "CVodeSetNonlinConvCoef");
   } else {
     Check(CVodeSStolerances(mem.get(), opt.rtol, opt.atol), "CVodeSStolerances");
@@ -223,14 +223,14 @@ void Cvode::Impl::StepTo(State& state, int64_t k) {
   if (flag < 0) {
     sunrealtype tcur = tret;
     CVodeGetCurrentTime(mem.get(), &tcur);
-    sundials::ThrowSolveFailure(kNames, flag, log, opt.fixed_step, state.h, tcur, k, tout, state.n);
+    sundials::ThrowSolveFailure(kCvodeNames, flag, log, opt.fixed_step, state.h, tcur, k, tout, state.n);
   }
   if (opt.fixed_step) {
     long nst_after = 0;
     sunrealtype hlast = 0.0;
     CVodeGetNumSteps(mem.get(), &nst_after);
     CVodeGetLastStep(mem.get(), &hlast);
-    sundials::CheckStepHeld(kNames, state.h, tout, k, nst_after - nst_before, hlast);
+    sundials::CheckStepHeld(kCvodeNames, state.h, tout, k, nst_after - nst_before, hlast);
   }
   // the acceleration from (2) at the grid point, then the state
   const auto yv = sundials::View(y.get());
@@ -250,7 +250,7 @@ void Cvode::Initialize(const SecondOrderSystem& sys, State& state) {
   const CvodeOptions& o = options_;
   const int n = sys.size();
   sundials::CheckSetup(
-      kNames.id,
+      kCvodeNames.id,
       {o.rtol, o.atol, o.max_step_s, o.max_num_steps, o.max_order, o.adams ? 12 : 5, o.sparse}, sys,
       state);
   const bool analytic = sys.HasForceJacobian();
@@ -290,7 +290,7 @@ void Cvode::AdvanceTo(State& state, int64_t n_target) {
   if (n_target == state.n) return;
   RQ_VERIFY(state.q.size() == m.n && state.v.size() == m.n,
             "cvode: state has " << state.q.size() << " dof, the system " << m.n);
-  sundials::AdvanceGrid(kNames.id, m, state, n_target, stats_);
+  sundials::AdvanceGrid(kCvodeNames.id, m, state, n_target, stats_);
 }
 
 }  // namespace rq

@@ -1,13 +1,15 @@
-# one test executable per tests/test_*.cpp, each GoogleTest case a ctest test
+# one test program, railquake_tests, of every tests/test_*.cpp (unity-built like the libraries:
+# a file-local name that clashes with another test file's is a compile error; rename it),
+# each GoogleTest case a ctest test run in a process of its own (--gtest_filter), as before.
+# one source of a test: ctest -R 'Suite\.' or build/tests/railquake_tests --gtest_filter='Suite.*'
 include(GoogleTest)
 file(GLOB RAILQUAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${RAILQUAKE_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE railquake_lib GTest::gtest GTest::gtest_main)
-  add_dependencies(${name} railquake)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-endforeach()
+add_executable(railquake_tests ${RAILQUAKE_TEST_SOURCES} allocation_counter.cpp)
+set_source_files_properties(allocation_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+target_link_libraries(railquake_tests PRIVATE railquake_lib GTest::gtest GTest::gtest_main)
+railquake_unity(railquake_tests)
+add_dependencies(railquake_tests railquake)
+gtest_discover_tests(railquake_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
 # the rooms: no include of a higher layer's header (the link check is CMakeLists.txt's
 # layer_link_* executables, built with everything)

@@ -14,13 +14,13 @@
 #include "core/contact/fastsim.h"
 #include "core/contact/hertz.h"
 #include "core/contact/kalker.h"
+#include "core/types.h"
 #include "core/verify.h"
 #include "verification/contact_checks.h"
 
 namespace rq::contact {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // rows of Kalker (1990) Table E.3 as printed (typed here again for the test, C11 C22 C23

@@ -10,14 +10,14 @@
 #include <limits>
 #include <numbers>
 
+#include "core/types.h"
 #include "core/verify.h"
 #include "verification/contact_checks.h"
 
 namespace rq::contact {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kHertzEps = std::numeric_limits<double>::epsilon();
 
 // steel on steel, E = 2.1e11 Pa, nu = 0.3: E* = E / (2 (1 - nu^2)).
 constexpr double kEStar = 2.1e11 / (2.0 * (1.0 - 0.09));
@@ -33,7 +33,7 @@ constexpr double kEStar = 2.1e11 / (2.0 * (1.0 - 0.09));
 // past convergence (checked: 2000 panels agree to 1e-15). no elliptic integral used.
 
 TEST(Hertz, CombinedModulusSteel) {
-  EXPECT_NEAR(CombinedModulus({}, {}) / kEStar, 1.0, 4 * kEps);
+  EXPECT_NEAR(CombinedModulus({}, {}) / kEStar, 1.0, 4 * kHertzEps);
 }
 
 // circle: A = B = 1 / (2R): a = (3 N R / (4 E*))^{1/3}, delta = a^2 / R,
@@ -44,11 +44,11 @@ TEST(Hertz, SphereClosedForm) {
   const HertzState s = h.AtForce(N);
   const double a = std::cbrt(3.0 * N * R / (4.0 * kEStar));
   // a few roundings of cbrt/sqrt each: 16 eps
-  EXPECT_NEAR(s.a_m / a, 1.0, 16 * kEps);
-  EXPECT_NEAR(s.b_m / a, 1.0, 16 * kEps);
-  EXPECT_NEAR(s.approach_m / (a * a / R), 1.0, 16 * kEps);
-  EXPECT_NEAR(s.max_pressure_Pa / (3.0 * N / (2.0 * kPi * a * a)), 1.0, 16 * kEps);
-  EXPECT_NEAR(h.K_H() / (4.0 / 3.0 * kEStar * std::sqrt(R)), 1.0, 16 * kEps);
+  EXPECT_NEAR(s.a_m / a, 1.0, 16 * kHertzEps);
+  EXPECT_NEAR(s.b_m / a, 1.0, 16 * kHertzEps);
+  EXPECT_NEAR(s.approach_m / (a * a / R), 1.0, 16 * kHertzEps);
+  EXPECT_NEAR(s.max_pressure_Pa / (3.0 * N / (2.0 * kPi * a * a)), 1.0, 16 * kHertzEps);
+  EXPECT_NEAR(h.K_H() / (4.0 / 3.0 * kEStar * std::sqrt(R)), 1.0, 16 * kHertzEps);
 }
 
 // the ellipse shape against 40-digit values of eq. (4.39) solved with mpmath 1.3
@@ -67,7 +67,7 @@ TEST(Hertz, EllipseShapeAgainstHighPrecision) {
     const EllipseShape s = SolveEllipseShape(r.ratio);
     // near the circle k' is fixed by ratio - 1, which itself carries the rounding of
     // ratio (eps / (ratio - 1) relative in e^2); elsewhere the solve is to ~4 eps.
-    EXPECT_NEAR(s.k_prime / r.k_prime, 1.0, 8 * kEps) << "ratio " << r.ratio;
+    EXPECT_NEAR(s.k_prime / r.k_prime, 1.0, 8 * kHertzEps) << "ratio " << r.ratio;
     EXPECT_LE(s.iterations, 8) << "ratio " << r.ratio;
   }
 }
@@ -88,8 +88,8 @@ TEST(Hertz, EllipticIntegralsAgainstHighPrecision) {
                       {1e6, 9.3555108020025360731, 1.0000005299201013622}};
   for (const Row& r : rows) {
     const EllipseShape s = SolveEllipseShape(r.ratio);
-    EXPECT_NEAR(s.K / r.K, 1.0, 16 * kEps) << r.ratio;
-    EXPECT_NEAR(s.E / r.E, 1.0, 16 * kEps) << r.ratio;
+    EXPECT_NEAR(s.K / r.K, 1.0, 16 * kHertzEps) << r.ratio;
+    EXPECT_NEAR(s.E / r.E, 1.0, 16 * kHertzEps) << r.ratio;
   }
 }
 
@@ -154,9 +154,9 @@ TEST(Hertz, InverseAndStiffness) {
   const HertzContact h(WheelOnStraightRail(0.43, -1.0 / 0.5, 1.0 / 0.3));
   for (double n : {1.0, 1e3, 7e4, 1e5, 1e6}) {
     const HertzState s = h.AtForce(n);
-    EXPECT_NEAR(h.NormalForce(s.approach_m) / n, 1.0, 8 * kEps) << n;
+    EXPECT_NEAR(h.NormalForce(s.approach_m) / n, 1.0, 8 * kHertzEps) << n;
     const HertzState back = h.AtApproach(s.approach_m);
-    EXPECT_NEAR(back.a_m / s.a_m, 1.0, 8 * kEps);
+    EXPECT_NEAR(back.a_m / s.a_m, 1.0, 8 * kHertzEps);
     const double d = s.approach_m, dd = 1e-4 * d;
     const double fd = (h.NormalForce(d + dd) - h.NormalForce(d - dd)) / (2.0 * dd);
     EXPECT_NEAR(h.Stiffness(d) / fd, 1.0, 1e-8) << n;

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/second_order_system.h"
+#include "core/types.h"
 #include "core/verify.h"
 #include "solvers/exact_modal.h"
 #include "solvers/newmark.h"
@@ -50,7 +51,6 @@ namespace rq {
 namespace {
 
 using LD = long double;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // ---------------------------------------------------------------- the problem (1)
@@ -201,7 +201,7 @@ State InitialState(double h = kH) {
 
 enum class Family { kExact, kNewmark, kCvode, kIda };
 
-struct Method {
+struct ConformanceMethod {
   std::string name;
   Family family;
   int degree = 1;  // exact
@@ -233,8 +233,8 @@ struct Method {
   bool hht() const { return family == Family::kNewmark && alpha < 0.0; }
 };
 
-std::vector<Method> AllMethods() {
-  std::vector<Method> m;
+std::vector<ConformanceMethod> AllMethods() {
+  std::vector<ConformanceMethod> m;
   for (int d = 0; d <= 3; ++d) m.push_back({"exact_m" + std::to_string(d), Family::kExact, d});
   for (double alpha : {0.0, -0.05})
     for (NewmarkForm f : {NewmarkForm::kTotal, NewmarkForm::kIncremental, NewmarkForm::kAcceleration})
@@ -248,7 +248,7 @@ std::vector<Method> AllMethods() {
 
 // the bound on max_i |z_i - z_i,exact| over n steps of h from (ts, zs, vs), per method;
 // NaN where no bound is derived here (HHT: its order is checked instead).
-double ErrorBound(const Method& m, int64_t n, double h, double ts, const double* zs,
+double ErrorBound(const ConformanceMethod& m, int64_t n, double h, double ts, const double* zs,
                   const double* vs) {
   const double T = static_cast<double>(n) * h;
   double scale = 0.0, bound = 0.0;
@@ -306,14 +306,14 @@ double Error(const State& s, double ts, const double* zs, const double* vs) {
 }
 
 // gtest prints a parameter that fails by this (not its bytes)
-void PrintTo(const Method& m, std::ostream* os) { *os << m.name; }
+void PrintTo(const ConformanceMethod& m, std::ostream* os) { *os << m.name; }
 
-class Conformance : public ::testing::TestWithParam<Method> {};
+class Conformance : public ::testing::TestWithParam<ConformanceMethod> {};
 
 // ---------------------------------------------------------------- AdvanceTo
 
 TEST_P(Conformance, AdvanceToReachesTheGridPointOnTheClosedForm) {
-  const Method& m = GetParam();
+  const ConformanceMethod& m = GetParam();
   Problem p = MakeProblem();
   const int64_t n_end = 400;
   auto integ = m.Make();
@@ -367,7 +367,7 @@ TEST_P(Conformance, AdvanceToReachesTheGridPointOnTheClosedForm) {
 
 // ---------------------------------------------------------------- failure
 
-void ExpectFailureLeavesTheLastGridPoint(const Method& m, FailMode mode) {
+void ExpectFailureLeavesTheLastGridPoint(const ConformanceMethod& m, FailMode mode) {
   // f fails past t0 + 100.3 h: in grid step 101, or (m = 0, which uses p at the step
   // start only) at the start of step 102
   const int64_t n_fail = 100;
@@ -432,7 +432,7 @@ TEST_P(Conformance, NonFiniteForceLeavesTheLastGridPoint) {
 // ---------------------------------------------------------------- a state changed outside
 
 TEST_P(Conformance, StateChangedOutsideIsNoticed) {
-  const Method& m = GetParam();
+  const ConformanceMethod& m = GetParam();
   const int64_t n_jump = 150, n_end = 400;
   const double dq[kDofs] = {0.004, -0.003}, dv[kDofs] = {-0.8, 0.6};  // an impact's jump
   // (a) with a state-dependent force (-kappa q, kappa = omega_1^2 / 4): the steps after
@@ -488,7 +488,7 @@ TEST_P(Conformance, StateChangedOutsideIsNoticed) {
 // ---------------------------------------------------------------- history
 
 TEST_P(Conformance, HistoryIsCommittedOncePerAcceptedStep) {
-  const Method& m = GetParam();
+  const ConformanceMethod& m = GetParam();
   Problem p = MakeProblem(true);
   auto integ = m.Make();
   State s = InitialState();
@@ -517,7 +517,7 @@ TEST_P(Conformance, HistoryIsCommittedOncePerAcceptedStep) {
 // ---------------------------------------------------------------- stats
 
 TEST_P(Conformance, StatsCountWhatTheMethodDoes) {
-  const Method& m = GetParam();
+  const ConformanceMethod& m = GetParam();
   Problem p = MakeProblem();
   auto integ = m.Make();
   State s = InitialState();
@@ -588,7 +588,7 @@ TEST_P(Conformance, StepsDoNotAllocate) {
     delete probe;
     if (g_allocations.load() == 0) GTEST_SKIP() << "malloc is not interposed";
   }
-  const Method& m = GetParam();
+  const ConformanceMethod& m = GetParam();
   Problem p = MakeProblem(false, 0.25 * kOmega[0] * kOmega[0]);
   auto integ = m.Make();
   State s = InitialState();

@@ -16,6 +16,7 @@
 
 #include "core/force_terms.h"
 #include "core/second_order_system.h"
+#include "core/types.h"
 #include "solvers/newmark.h"
 
 #include "tests/allocation_counter.h"  // g_count_allocations, g_allocations
@@ -23,8 +24,7 @@
 namespace rq {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kNewmarkEps = std::numeric_limits<double>::epsilon();
 const NewmarkForm kForms[] = {NewmarkForm::kTotal, NewmarkForm::kIncremental,
                               NewmarkForm::kAcceleration};
 
@@ -309,7 +309,7 @@ TEST(Newmark, HhtDampsHighFrequenciesAndAverageAccelerationDoesNot) {
     // round-off at large omega h: the acceleration form forms q = q~ + beta h^2 a with
     // |q~| ~ (omega h)^2/4 |q|, losing eps (omega h)^2/4 ~ 6e-9 of |q| per step; 200
     // steps accumulate at most 200 eps (omega h)^2 / 4 = 1.1e-6. tolerance 4x that.
-    EXPECT_NEAR(std::hypot(s.q[0], s.v[0] / omega), 1.0, 200.0 * kEps * 1e8);
+    EXPECT_NEAR(std::hypot(s.q[0], s.v[0] / omega), 1.0, 200.0 * kNewmarkEps * 1e8);
   }
 }
 
@@ -378,7 +378,7 @@ TEST(Newmark, TheThreeFormsAgreeOnTheContactProblem) {
       double d = 0.0;
       for (size_t n = 0; n < q.size(); ++n) d = std::max(d, std::abs(q[n][0] - ref[n][0]));
       const double r = s_ref.max_residual + st.max_residual;
-      double bound = 2.0 * steps * (base.gamma / (base.beta * h)) * kEps * 0.043 * t_end +
+      double bound = 2.0 * steps * (base.gamma / (base.beta * h)) * kNewmarkEps * 0.043 * t_end +
                      base.gamma * t_end * t_end * r;
       if (form == NewmarkForm::kIncremental) bound += 2.0 * steps * r / (kGapOmega * kGapOmega);
       EXPECT_LT(d, bound);
@@ -728,7 +728,7 @@ TEST(Newmark, SeedRoundOffStudyPerForm) {
         // per step. linear accumulation over N steps, including v errors carried into q
         // over the run time T: N eps (max|x| + T max|v|). allow 10x that.
         const double t_end = steps * h;
-        EXPECT_LT(err, 10.0 * steps * kEps * (xmax + t_end * vmax));
+        EXPECT_LT(err, 10.0 * steps * kNewmarkEps * (xmax + t_end * vmax));
       }
     }
   }

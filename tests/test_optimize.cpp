@@ -28,7 +28,7 @@ using optimize::NloptSettings;
 using optimize::PointValues;
 
 // the problem on x, y in [-2, 3], u = (x + 2) / 5
-PointValues ClosedForm(const std::vector<double>& u) {
+PointValues NloptClosedForm(const std::vector<double>& u) {
   const double x = -2 + 5 * u[0], y = -2 + 5 * u[1];
   return {(x - 1) * (x - 1) + (y - 2) * (y - 2), {x + y - 2}};
 }
@@ -40,7 +40,7 @@ void ExpectClosedFormOptimum(const std::string& algorithm, const std::string& lo
   s.max_evaluations = 2000;
   s.xtol_rel = 1e-8;
   s.constraint_tol = 1e-10;
-  const auto r = optimize::RunNlopt({0.5, 0.5}, 1, ClosedForm, s);
+  const auto r = optimize::RunNlopt({0.5, 0.5}, 1, NloptClosedForm, s);
   ASSERT_GT(r.code, 0) << r.code_name;
   const double x = -2 + 5 * r.u[0], y = -2 + 5 * r.u[1];
   // xtol_rel 1e-8 on u ~ 0.5: the point to ~1e-7; 1e-4 leaves room for AUGLAG's outer
@@ -112,7 +112,7 @@ TEST(Nlopt, LogScaling) {
 // cases that compute the closed-form problem from their overrides: summary
 // { "f": (x-1)^2 + (y-2)^2 + shift + 10 dt, "s": x + y, "deviated": x + y > 2.5 }, and a
 // failed case (a step failed) when x > fail_above.
-class FakeExecutor : public batch::CaseExecutor {
+class FakeOptimizeExecutor : public batch::CaseExecutor {
  public:
   double fail_above = 1e30;
   int cases_run = 0, calls = 0;
@@ -184,7 +184,7 @@ class Optimize : public ScratchDirTest {
     }
     return "(accepted)";
   }
-  nlohmann::json Run(const optimize::OptSpec& spec, FakeExecutor& ex) {
+  nlohmann::json Run(const optimize::OptSpec& spec, FakeOptimizeExecutor& ex) {
     optimize::OptimizeOptions o;
     o.quiet = true;
     o.plots = false;
@@ -194,7 +194,7 @@ class Optimize : public ScratchDirTest {
 
 TEST_F(Optimize, FindsTheClosedFormOptimumThroughTheEvaluator) {
   const auto spec = Spec(Opt());
-  FakeExecutor ex;
+  FakeOptimizeExecutor ex;
   const auto r = Run(spec, ex);
   ASSERT_FALSE(r["optimum"].is_null());
   // tolerances as in the direct tests (xtol_rel 1e-7)
@@ -222,7 +222,7 @@ TEST_F(Optimize, FindsTheClosedFormOptimumThroughTheEvaluator) {
 
 TEST_F(Optimize, TheDtCheckHalvesTheStep) {
   const auto spec = Spec(Opt());
-  FakeExecutor ex;
+  FakeOptimizeExecutor ex;
   const auto r = Run(spec, ex);
   const auto& d = r["dt_check"];
   EXPECT_DOUBLE_EQ(d["dt2_s"].get<double>(), 5e-4);
@@ -233,7 +233,7 @@ TEST_F(Optimize, TheDtCheckHalvesTheStep) {
   // a tolerance below the change: it does not hold
   auto j = Opt();
   j["dt_check"] = {{"objective_rtol", 0.005}};
-  FakeExecutor ex2;
+  FakeOptimizeExecutor ex2;
   std::filesystem::remove_all(dir_ / "out");
   EXPECT_FALSE(Run(Spec(j), ex2)["dt_check"]["holds"].get<bool>());
 }
@@ -258,10 +258,10 @@ TEST_F(Optimize, HalvedStepOverridesKeepWholeOutputSteps) {
 
 TEST_F(Optimize, ResumeReplaysTheCacheAndRunsNothing) {
   const auto spec = Spec(Opt());
-  FakeExecutor first;
+  FakeOptimizeExecutor first;
   const auto r1 = Run(spec, first);
   // the same command again (a new process: a new executor and evaluator)
-  FakeExecutor second;
+  FakeOptimizeExecutor second;
   const auto r2 = Run(spec, second);
   EXPECT_EQ(second.calls, 1);  // only the dt/2 check, which is not an evaluation
   EXPECT_EQ(r2["evaluations"], r1["evaluations"]);
@@ -275,7 +275,7 @@ TEST_F(Optimize, ResumeReplaysTheCacheAndRunsNothing) {
 
 TEST_F(Optimize, IdenticalDesignsAreEvaluatedOnce) {
   const auto spec = Spec(Opt());
-  FakeExecutor ex;
+  FakeOptimizeExecutor ex;
   optimize::Evaluator ev(spec, ex, dir_ / "out", nullptr);
   const auto& a = ev.Evaluate({0.25, 0.5});
   EXPECT_FALSE(a.cached);
@@ -292,7 +292,7 @@ TEST_F(Optimize, IdenticalDesignsAreEvaluatedOnce) {
 
 TEST_F(Optimize, AFailedEvaluationIsARecordedInfeasiblePoint) {
   const auto spec = Spec(Opt());
-  FakeExecutor ex;
+  FakeOptimizeExecutor ex;
   ex.fail_above = 0.4;
   optimize::Evaluator ev(spec, ex, dir_ / "out", nullptr);
   const auto ok = ev.Point({0.4, 0.5});  // x = 0
@@ -308,7 +308,7 @@ TEST_F(Optimize, AFailedEvaluationIsARecordedInfeasiblePoint) {
   EXPECT_GT(bad.objective, ok.objective);
   EXPECT_GT(bad.constraints[0], 0.0);
   // a whole optimisation with failing designs still ends with a feasible optimum at x <= 0.4
-  FakeExecutor ex2;
+  FakeOptimizeExecutor ex2;
   ex2.fail_above = 0.4;
   const auto r = Run(spec, ex2);
   ASSERT_FALSE(r["optimum"].is_null());
@@ -376,7 +376,7 @@ TEST_F(Optimize, RefusesBadOptFilesNamingTheJsonPath) {
 TEST_F(Optimize, AMetricMissingFromTheSummaryIsRefused) {
   auto j = Opt();
   j["objective"]["terms"][0]["metric"] = "/max_guard_force_kN/value";
-  FakeExecutor ex;
+  FakeOptimizeExecutor ex;
   try {
     Run(Spec(j), ex);
     FAIL() << "accepted";

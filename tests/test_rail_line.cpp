@@ -19,7 +19,7 @@ namespace {
 namespace st = structure;
 using Eigen::Vector3d;
 
-void ExpectAll(const verification::Checks& checks) {
+void ExpectAllRail(const verification::Checks& checks) {
   ASSERT_FALSE(checks.empty());
   for (const verification::Check& c : checks) {
     std::printf("%-80s computed %.6e expected %.6e %s | error %.2e limit %.2e (%s)\n",
@@ -32,23 +32,23 @@ void ExpectAll(const verification::Checks& checks) {
 }
 
 TEST(RailFoundation, PointLoadsFollowHetenyiAndTheRollTorqueItsClosedForm) {
-  ExpectAll(verification::RailFoundationChecks());
+  ExpectAllRail(verification::RailFoundationChecks());
 }
 
 TEST(RailLineMap, ReproducesTheCantileverFieldAndRigidMotionsBetweenNodes) {
-  ExpectAll(verification::RailMapChecks());
+  ExpectAllRail(verification::RailMapChecks());
 }
 
 TEST(RailOnTrack, TwoLinesTiedByAFoundationFollowHetenyiWithTwiceK) {
-  ExpectAll(verification::RailOnTrackChecks());
+  ExpectAllRail(verification::RailOnTrackChecks());
 }
 
 TEST(StaticCorrection, ReducedDeflectionErrorsMatchTheSpectrumAndTheCorrectionCloses) {
-  ExpectAll(verification::StaticCorrectionChecks());
+  ExpectAllRail(verification::StaticCorrectionChecks());
 }
 
 TEST(RailOnTrack, FreeLinesHaveSixRigidModesWithALongitudinalTie) {
-  ExpectAll(verification::RailTrackRigidModeChecks());
+  ExpectAllRail(verification::RailTrackRigidModeChecks());
 }
 
 // --- the modal map against the sparse map ---------------------------------------------

@@ -18,7 +18,7 @@
 namespace rq {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();  // 2.2e-16
+constexpr double kSdofEps = std::numeric_limits<double>::epsilon();  // 2.2e-16
 
 // the seed §6.1 numbers, written out here rather than taken from SeedSdofProblem.
 SdofProblem Paper(bool contact) {
@@ -146,17 +146,17 @@ TEST(SdofReference, StartsFromTheGivenState) {
     SCOPED_TRACE(c.name);
     const SdofReference ref(c.problem, c.t_end_s);
     // one rounding of a long double sum (x_p + (x0 - x_p)), |x_p| <= 25 m.
-    EXPECT_NEAR(ref.x(0.0), c.problem.x0_m, 4 * kEps * std::max(std::abs(c.problem.x0_m), 1.0));
-    EXPECT_NEAR(ref.v(0.0), c.problem.v0_m_s, 4 * kEps * std::max(std::abs(c.problem.v0_m_s), 1.0));
+    EXPECT_NEAR(ref.x(0.0), c.problem.x0_m, 4 * kSdofEps * std::max(std::abs(c.problem.x0_m), 1.0));
+    EXPECT_NEAR(ref.v(0.0), c.problem.v0_m_s, 4 * kSdofEps * std::max(std::abs(c.problem.v0_m_s), 1.0));
   }
 }
 
 // identity: x'' + 2 zeta w x' + w^2 x - f(x) = 0 with x, x', x'' all from the reference.
 // x'' is propagated in closed form from its own initial value, not computed from the
 // equation, so the residual tests the algebra of every phase.
-// tolerance: x, x', x'' are each rounded to double (relative kEps / 2) and carry a
+// tolerance: x, x', x'' are each rounded to double (relative kSdofEps / 2) and carry a
 // long double error far below that; the residual is a sum of terms each at most
-// S = |x''| + c|x'| + (w^2 + K)|x| + |g| + K G, so |r| <= 4 kEps S with margin 2.
+// S = |x''| + c|x'| + (w^2 + K)|x| + |g| + K G, so |r| <= 4 kSdofEps S with margin 2.
 TEST(SdofReference, SatisfiesTheEquationOfMotion) {
   for (const Case& c : Cases()) {
     SCOPED_TRACE(c.name);
@@ -170,15 +170,15 @@ TEST(SdofReference, SatisfiesTheEquationOfMotion) {
       const long double scale = std::abs(s.a_m_s2) + cd * std::abs(s.v_m_s) +
                                 (w * w + kc) * std::abs(s.x_m) + std::abs(p.gravity_N) +
                                 kc * std::abs(p.gap_m);
-      ASSERT_LE(std::abs(r), 4 * kEps * scale) << "t = " << t;
+      ASSERT_LE(std::abs(r), 4 * kSdofEps * scale) << "t = " << t;
     }
   }
 }
 
 // central differences of x and x' against x' and x''.
 // x - FD(x): truncation h^2/6 max|x'''|, x''' = -c x'' - k x' <= c A + k_max V (A, V the
-// largest |x''|, |x'|); rounding of x to double gives kEps X / h (X = max |x|, margin 2).
-// x'' - FD(x'): truncation h^2/6 (c J + k_max A), rounding kEps V / h; skipped within 2h
+// largest |x''|, |x'|); rounding of x to double gives kSdofEps X / h (X = max |x|, margin 2).
+// x'' - FD(x'): truncation h^2/6 (c J + k_max A), rounding kSdofEps V / h; skipped within 2h
 // of a switch, where x''' jumps by K x' and the central difference is only O(h).
 // A, V, X are maxima over the sample grid, which can miss the true maxima between
 // samples, and the truncation bound is attained where |x''| peaks (x'''' = -k x'' there):
@@ -200,8 +200,8 @@ TEST(SdofReference, FiniteDifferencesOfXAndVMatchVAndA) {
       am = std::max(am, std::abs(s.a_m_s2));
     }
     const double jm = cd * am + kmax * vm;
-    const double tol_v = 2 * h * h / 6 * jm + 2 * kEps * xm / h;
-    const double tol_a = 2 * h * h / 6 * (cd * jm + kmax * am) + 2 * kEps * vm / h;
+    const double tol_v = 2 * h * h / 6 * jm + 2 * kSdofEps * xm / h;
+    const double tol_a = 2 * h * h / 6 * (cd * jm + kmax * am) + 2 * kSdofEps * vm / h;
     for (double ti : t) {
       if (ti - h < 0.0 || ti + h > ref.t_end_s()) continue;
       const double dx = (ref.x(ti + h) - ref.x(ti - h)) / (2 * h);
@@ -235,15 +235,15 @@ TEST(SdofReference, IsContinuousAtTheSwitchesAndSwitchesAtTheGap) {
       const SdofReference::State sm = ref.state(tm), s0 = ref.state(ts), sp = ref.state(tp);
       SCOPED_TRACE("switch " + std::to_string(i) + " at t = " + std::to_string(ts));
       ASSERT_NE(ref.in_contact(tm), ref.in_contact(tp));
-      const double dx = 2 * std::abs(s0.v_m_s) * ulp_t + 4 * kEps * std::abs(p.gap_m);
+      const double dx = 2 * std::abs(s0.v_m_s) * ulp_t + 4 * kSdofEps * std::abs(p.gap_m);
       EXPECT_NEAR(s0.x_m, p.gap_m, dx);
       EXPECT_NEAR(sm.x_m, p.gap_m, 2 * dx);
       EXPECT_NEAR(sp.x_m, p.gap_m, 2 * dx);
       const double a_scale = std::abs(p.gravity_N) + kc * std::abs(p.gap_m) +
                              std::abs(s0.a_m_s2) + (p.omega_rad_s * p.omega_rad_s + kc) *
                                                        std::abs(p.gap_m);
-      EXPECT_NEAR(sp.v_m_s, sm.v_m_s, 4 * std::abs(s0.a_m_s2) * ulp_t + 4 * kEps * std::abs(s0.v_m_s));
-      EXPECT_NEAR(sp.a_m_s2, sm.a_m_s2, 4 * kEps * a_scale + kc * dx);
+      EXPECT_NEAR(sp.v_m_s, sm.v_m_s, 4 * std::abs(s0.a_m_s2) * ulp_t + 4 * kSdofEps * std::abs(s0.v_m_s));
+      EXPECT_NEAR(sp.a_m_s2, sm.a_m_s2, 4 * kSdofEps * a_scale + kc * dx);
       // onsets move into the spring, releases out of it.
       if (ref.in_contact(tp)) {
         EXPECT_GE(s0.v_m_s, 0.0);
@@ -271,7 +271,7 @@ TEST(SdofReference, IsContinuousAtTheSwitchesAndSwitchesAtTheGap) {
 //   overdamped   x = x_s (1 - e^{-zeta w t} (cosh w* t + zeta/sqrt(zeta^2 - 1) sinh w* t))
 //                v = (g / w*) e^{-zeta w t} sinh w* t,   w* = w sqrt(zeta^2 - 1)
 //   w = 0        x = g t^2 / 2, v = g t
-// tolerance: the reference rounds to double (kEps / 2 of |x| <= 2 x_s); margin 4.
+// tolerance: the reference rounds to double (kSdofEps / 2 of |x| <= 2 x_s); margin 4.
 struct StepResponse {
   long double x, v;
 };
@@ -313,15 +313,15 @@ TEST(SdofReference, WithoutContactMatchesTheTextbookStepResponse) {
     for (int i = 0; i <= 3000; ++i) {
       const double t = t_end * i / 3000;
       const StepResponse s = Textbook(f.omega, f.zeta, p.gravity_N, t);
-      ASSERT_NEAR(ref.x(t), (double)s.x, 4 * kEps * (double)xm) << "t = " << t;
-      ASSERT_NEAR(ref.v(t), (double)s.v, 4 * kEps * (double)vm) << "t = " << t;
+      ASSERT_NEAR(ref.x(t), (double)s.x, 4 * kSdofEps * (double)xm) << "t = " << t;
+      ASSERT_NEAR(ref.v(t), (double)s.v, 4 * kSdofEps * (double)vm) << "t = " << t;
     }
   }
 }
 
 // the first contact onset from rest is where the textbook free response reaches G;
 // found here by bisection of the textbook formula. tolerance: the double rounding of
-// the switch time (kEps / 2 relative), margin 4.
+// the switch time (kSdofEps / 2 relative), margin 4.
 TEST(SdofReference, FirstOnsetIsWhereTheFreeResponseReachesTheGap) {
   const SdofProblem p = Paper(true);
   const SdofReference ref(p, 1.0);
@@ -331,7 +331,7 @@ TEST(SdofReference, FirstOnsetIsWhereTheFreeResponseReachesTheGap) {
     const long double mid = 0.5L * (lo + hi);
     (Textbook(p.omega_rad_s, p.damping_ratio, p.gravity_N, mid).x > p.gap_m ? hi : lo) = mid;
   }
-  EXPECT_NEAR(ref.switch_times()[0], (double)lo, 2 * kEps * (double)lo);
+  EXPECT_NEAR(ref.switch_times()[0], (double)lo, 2 * kSdofEps * (double)lo);
 }
 
 // undamped with contact the energy
@@ -403,7 +403,7 @@ TEST(SdofReference, FindsAGrazeShorterThanTheScanStep) {
     const long double t1 = (phase0 + std::asin(r)) / wc;
     const long double v1 = -a_true * wc * std::cos(phase0 - wc * t1);
     const long double tol = 64 * std::numeric_limits<long double>::epsilon() * xc /
-                                std::abs(v1) + 4 * kEps * t1;
+                                std::abs(v1) + 4 * kSdofEps * t1;
     EXPECT_NEAR(ref.switch_times()[0], (double)t1, (double)tol);
     const long double tau = -2 * v1 / (p.gravity_N - w2 * p.gap_m);
     EXPECT_NEAR(ref.switch_times()[1] - ref.switch_times()[0], (double)tau, 1e-6 * (double)tau);
@@ -471,7 +471,7 @@ TEST(SdofReference, AgreesWithAFineRk4Integration) {
     for (std::size_t i = 0; i < fine.x.size(); ++i) {
       diff = std::max(diff, std::abs(coarse.x[i] - fine.x[i]));
     }
-    const double tol = 2 * (double)diff + 4 * kEps * 0.05;
+    const double tol = 2 * (double)diff + 4 * kSdofEps * 0.05;
     std::cout << "  rk4 h = " << (double)h << " s vs h/2: max |dx| = " << (double)diff
               << " m, tolerance " << tol << " m\n";
     ASSERT_LT(tol, 2e-7);
@@ -511,7 +511,7 @@ TEST(SdofReference, PaperCaseSettlesInContact) {
   const long double y0 = p.gap_m - xc, vs = ref.v(ts);
   const long double amp = std::sqrt(y0 * y0 + std::pow((vs + a * y0) / wc, 2));
   for (double t : {ts + 1.0, ts + 10.0, 0.5 * (ts + t_end), t_end}) {
-    const long double bound = amp * std::exp(-a * (t - ts)) + 4 * kEps * xc;
+    const long double bound = amp * std::exp(-a * (t - ts)) + 4 * kSdofEps * xc;
     EXPECT_LE(std::abs(ref.x(t) - xc), bound) << "t = " << t;
   }
 }

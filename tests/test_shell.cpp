@@ -24,7 +24,7 @@ using st::MassKind;
 using st::ShellProperties;
 using verification::Checks;
 
-void ExpectAll(const Checks& checks) {
+void ExpectAllShell(const Checks& checks) {
   for (const auto& c : checks) {
     std::printf("  %-78s %.10g vs %.10g %s (err %.2e, limit %.1e)\n", c.name.c_str(), c.computed,
                 c.expected, c.unit.c_str(), c.Error(), c.limit);
@@ -205,15 +205,15 @@ TEST(ShellErrors, AssemblyNamesTheShell) {
 // --- verified figures ---------------------------------------------------------------------
 
 TEST(ShellPatch, MacNealHarderMembraneAndBendingPatchesAreExact) {
-  ExpectAll(verification::ShellPatchChecks());
+  ExpectAllShell(verification::ShellPatchChecks());
 }
 
 TEST(ShellRigidBody, FreeShellsHaveSixZeroModesAndRotationInvariantFrequencies) {
-  ExpectAll(verification::ShellRigidBodyChecks());
+  ExpectAllShell(verification::ShellRigidBodyChecks());
 }
 
 TEST(ShellCantilever, StraightBeamMatchesBeamTheory) {
-  ExpectAll(verification::ShellCantileverChecks());
+  ExpectAllShell(verification::ShellCantileverChecks());
 }
 
 // compliance f^T K^-1 f (here P x mean tip v) can only grow when the trial space grows
@@ -252,11 +252,11 @@ TEST(ShellCantilever, InPlaneBendingComplianceOrdersAsEnergyRequires) {
 }
 
 TEST(ShellPlate, SimplySupportedPlateFrequenciesMatchKirchhoffWithoutLocking) {
-  ExpectAll(verification::ShellPlateFrequencyChecks());
+  ExpectAllShell(verification::ShellPlateFrequencyChecks());
 }
 
 TEST(ShellPlate, FundamentalFrequencyConvergesAtSecondOrderForBothMasses) {
-  ExpectAll(verification::ShellConvergenceChecks());
+  ExpectAllShell(verification::ShellConvergenceChecks());
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ namespace {
 namespace st = structure;
 using verification::Checks;
 
-void ExpectAll(const Checks& checks) {
+void ExpectAllSolid(const Checks& checks) {
   for (const verification::Check& c : checks) {
     std::printf("%-72s computed %.10g  expected %.10g  %s err %.3e (limit %.1e) %s\n",
                 c.name.c_str(), c.computed, c.expected, c.absolute ? "abs" : "rel", c.Error(),
@@ -36,11 +36,11 @@ std::array<Eigen::Vector3d, 8> UnitCube() {
 
 // --- the verification checks -----------------------------------------------------------
 TEST(SolidChecks, PatchTestOnTheDistortedSevenElementCube) {
-  ExpectAll(verification::SolidPatchChecks());
+  ExpectAllSolid(verification::SolidPatchChecks());
 }
-TEST(SolidChecks, CantileverAgainstBeamTheory) { ExpectAll(verification::SolidCantileverChecks()); }
+TEST(SolidChecks, CantileverAgainstBeamTheory) { ExpectAllSolid(verification::SolidCantileverChecks()); }
 TEST(SolidChecks, SecondOrderConvergenceAndSaintVenantTorsion) {
-  ExpectAll(verification::SolidConvergenceChecks());
+  ExpectAllSolid(verification::SolidConvergenceChecks());
   // the figures behind the checks, and the clamped bar's, for the report.
   const double tim = verification::SolidCantileverTimoshenkoDeflection();
   double d[3];
@@ -72,8 +72,8 @@ TEST(SolidChecks, SecondOrderConvergenceAndSaintVenantTorsion) {
       "warping)\n",
       clamped.torsion.empty() ? NAN : clamped.torsion[0], std::numbers::pi / 20.0 * c_t);
 }
-TEST(SolidChecks, RigidBodyModesAndMass) { ExpectAll(verification::SolidRigidBodyChecks()); }
-TEST(SolidChecks, BadElementsAreRefused) { ExpectAll(verification::SolidInputChecks()); }
+TEST(SolidChecks, RigidBodyModesAndMass) { ExpectAllSolid(verification::SolidRigidBodyChecks()); }
+TEST(SolidChecks, BadElementsAreRefused) { ExpectAllSolid(verification::SolidInputChecks()); }
 
 // --- the references themselves -----------------------------------------------------------
 // with kGA -> infinity and no rotary inertia the Timoshenko equation is Euler-Bernoulli:

@@ -21,15 +21,15 @@ using structure::Model;
 using structure::Section;
 namespace st = structure;
 
-constexpr double kE = 2.1e11;     // Pa, steel
+constexpr double kSteelE = 2.1e11;     // Pa, steel
 constexpr double kRho = 7850.0;   // kg/m^3
-constexpr double kNu = 0.3;
+constexpr double kSteelNu = 0.3;
 
-void AddSteel(Model& m, int id = 1, double density = kRho, double e = kE) {
+void AddSteelMaterial(Model& m, int id = 1, double density = kRho, double e = kSteelE) {
   st::Material mat;
   mat.id = id;
   mat.youngs_modulus_Pa = e;
-  mat.poisson_ratio = kNu;
+  mat.poisson_ratio = kSteelNu;
   mat.density_kg_per_m3 = density;
   m.materials.push_back(mat);
 }
@@ -46,7 +46,7 @@ modal::Modes Solve(const AssembledStructure& s, int n_modes, double shift = 0.0)
 // uz, rx, ry held at every node; the local y axis is global y, so Iz and Ay act).
 Model PlanarBeam(int n_el, double length, const Section& sec) {
   Model m;
-  AddSteel(m);
+  AddSteelMaterial(m);
   m.sections.push_back(sec);
   for (int i = 0; i <= n_el; ++i) {
     m.AddNode(i, length * i / n_el, 0.0, 0.0);
@@ -80,7 +80,7 @@ Section SlenderSection() { return st::RectangleSection(1, 0.3, 0.5); }
 // a free beam in an arbitrary direction
 Model FreeBeam3d() {
   Model m;
-  AddSteel(m);
+  AddSteelMaterial(m);
   m.sections.push_back(SlenderSection());
   const Eigen::Vector3d dir = Eigen::Vector3d(1, 2, 3).normalized();
   for (int i = 0; i <= 10; ++i) {
@@ -107,7 +107,7 @@ TEST(ModalErrors, AFreeStructureWithoutShiftIsReportedBeforeTheEigenSolve) {
 // translation a truss does not hold is a mechanism, named before the eigen-solve.
 TEST(ModalErrors, TrussNodeRotationsAreDroppedAndAMechanismIsNamed) {
   Model m;
-  AddSteel(m);
+  AddSteelMaterial(m);
   m.sections.push_back(st::CircleSection(1, 0.05));
   m.AddNode(1, 0, 0, 0);
   m.AddNode(2, 1, 0, 0);
@@ -138,7 +138,7 @@ TEST(ModalErrors, TrussNodeRotationsAreDroppedAndAMechanismIsNamed) {
 Model LFrame(st::MassKind kind) {
   Model m;
   m.mass_kind = kind;
-  AddSteel(m);
+  AddSteelMaterial(m);
   m.sections.push_back(st::RectangleSection(1, 0.2, 0.3));
   m.AddNode(0, 0, 0, 0);
   m.AddNode(1, 0, 0, 3);
@@ -249,7 +249,7 @@ void ExpectInputError(const Model& m, const std::string& part1, const std::strin
 
 Model TwoNodes() {
   Model m;
-  AddSteel(m);
+  AddSteelMaterial(m);
   m.sections.push_back(SlenderSection());
   m.AddNode(1, 0, 0, 0);
   m.AddNode(2, 1, 0, 0);

@@ -12,14 +12,14 @@
 #include <vector>
 
 #include "tests/cli_runner.h"
+#include "core/types.h"
 
 namespace rq {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kMass = 1000.0;   // kg
 constexpr double kFn = 2.0;        // Hz, natural frequency of the oscillator
-constexpr double kZeta = 0.05;
+constexpr double kStudyZeta = 0.05;
 constexpr double kA = 5.4;         // m/s^2, seed §6.2
 constexpr double kF = 1.0;         // Hz
 
@@ -56,15 +56,15 @@ std::string Study(const std::string& reduction, const std::string& damping,
 // returns {u, a_abs} with a_abs = u'' + ug'' = -(2 zeta w u' + w^2 u).
 std::pair<double, double> ClosedForm(double t) {
   const double w = 2 * kPi * kFn, big_w = 2 * kPi * kF, r = big_w / w;
-  const double wd = w * std::sqrt(1 - kZeta * kZeta), p = -kA / (w * w);
-  const double den = std::pow(1 - r * r, 2) + std::pow(2 * kZeta * r, 2);
-  const double c = p * (1 - r * r) / den, d = -p * 2 * kZeta * r / den;
-  const double e2 = -d, e1 = (kZeta * w * e2 - c * big_w) / wd;
-  const double ex = std::exp(-kZeta * w * t), s = std::sin(wd * t), co = std::cos(wd * t);
+  const double wd = w * std::sqrt(1 - kStudyZeta * kStudyZeta), p = -kA / (w * w);
+  const double den = std::pow(1 - r * r, 2) + std::pow(2 * kStudyZeta * r, 2);
+  const double c = p * (1 - r * r) / den, d = -p * 2 * kStudyZeta * r / den;
+  const double e2 = -d, e1 = (kStudyZeta * w * e2 - c * big_w) / wd;
+  const double ex = std::exp(-kStudyZeta * w * t), s = std::sin(wd * t), co = std::cos(wd * t);
   const double u = ex * (e1 * s + e2 * co) + c * std::sin(big_w * t) + d * std::cos(big_w * t);
-  const double v = ex * ((-kZeta * w * e1 - wd * e2) * s + (-kZeta * w * e2 + wd * e1) * co) +
+  const double v = ex * ((-kStudyZeta * w * e1 - wd * e2) * s + (-kStudyZeta * w * e2 + wd * e1) * co) +
                    c * big_w * std::cos(big_w * t) - d * big_w * std::sin(big_w * t);
-  return {u, -(2 * kZeta * w * v + w * w * u)};
+  return {u, -(2 * kStudyZeta * w * v + w * w * u)};
 }
 
 class StructureStudyCli : public testing::ScratchDirTest {

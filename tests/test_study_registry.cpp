@@ -28,7 +28,7 @@ namespace rq::testing {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kSource = RAILQUAKE_SOURCE_DIR;
+const std::string kRegistrySource = RAILQUAKE_SOURCE_DIR;
 
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p);
@@ -119,7 +119,7 @@ std::vector<CheapStudy> CheapStudies(const fs::path& dir) {
     "integrator": { "method": "exact", "dt_s": 1e-3 }, "t_end_s": 2.0,
     "output": { "every_s": 0.01 } })")});
   out.push_back({"structure", nlohmann::json::parse(R"({ "study": "structure",
-    "model": ")" + kSource + R"(/data/structures/column.json",
+    "model": ")" + kRegistrySource + R"(/data/structures/column.json",
     "reduction": { "modes": 2 }, "damping": { "modal": { "zeta": 0.05 } },
     "ground_motion": { "direction": "y",
                        "sine": { "amplitude_m_s2": 5.4, "frequency_hz": 1.0, "waves": 1 } },
@@ -135,15 +135,15 @@ std::vector<CheapStudy> CheapStudies(const fs::path& dir) {
                        "sine": { "amplitude_m_s2": 5.4, "frequency_hz": 1, "waves": 1 } },
     "integrator": { "method": "exact", "dt_s": 1e-4, "force_rtol": 1e-8 },)";
   out.push_back({"train", nlohmann::json::parse(R"({ "study": "train",
-    "train": ")" + kSource + R"(/data/trains/shinkansen_car.json", "speed_km_h": 200,)" +
+    "train": ")" + kRegistrySource + R"(/data/trains/shinkansen_car.json", "speed_km_h": 200,)" +
                                                  wheel_rail + R"(
     "t_end_s": 0.02, "output": { "every_s": 0.002 } })")});
   // the seed's viaduct cut to 2 spans (16 m): its modes in well under a second
-  nlohmann::json viaduct = ReadJsonFile(kSource + "/data/structures/paper_viaduct.json");
+  nlohmann::json viaduct = ReadJsonFile(kRegistrySource + "/data/structures/paper_viaduct.json");
   viaduct["viaduct"]["spans"] = 2;
   std::ofstream(dir / "viaduct2.json") << viaduct.dump(1);
   out.push_back({"scenario", nlohmann::json::parse(R"({ "study": "scenario",
-    "train": ")" + kSource + R"(/data/trains/shinkansen_car.json", "speed_km_h": 200,
+    "train": ")" + kRegistrySource + R"(/data/trains/shinkansen_car.json", "speed_km_h": 200,
     "start": { "front_x_m": 14.0 },
     "structure": { "viaduct": "viaduct2.json", "reduction": { "modes": 10 } },)" +
                                                     wheel_rail + R"(
@@ -273,7 +273,7 @@ TEST_F(StudyRegistryCli, PeaksAreTheExtremesOfTheHistoryWritten) {
 // asserted in tests: that the modal analysis was not reached is checked by its progress line
 // ("modes ..."), which the command line below must never print.
 TEST_F(StudyRegistryCli, AMissingRecordIsRefusedBeforeAnyModalAnalysis) {
-  const std::string source = kSource + "/data/studies/paper_scenario.json";
+  const std::string source = kRegistrySource + "/data/studies/paper_scenario.json";
   nlohmann::json root = ReadJsonFile(source);
   const StudyKind& kind = StudyKindOf(root, source);
   root["ground_motion"] = {{"direction", "y"},
@@ -291,8 +291,8 @@ TEST_F(StudyRegistryCli, AMissingRecordIsRefusedBeforeAnyModalAnalysis) {
   // through the command line, without --quiet: exit 2, nothing written, and the scenario's
   // progress line of its modal analysis ("modes ...") never printed
   // (from the scratch folder its relative paths would not resolve: made absolute)
-  root["train"] = kSource + "/data/trains/shinkansen_car.json";
-  root["structure"]["viaduct"] = kSource + "/data/structures/paper_viaduct.json";
+  root["train"] = kRegistrySource + "/data/trains/shinkansen_car.json";
+  root["structure"]["viaduct"] = kRegistrySource + "/data/structures/paper_viaduct.json";
   const std::string f = Write("scenario.json", root.dump(1));
   const CliResult r = RunCli({"run", f, "--out", (dir_ / "out").string()});
   EXPECT_EQ(r.status, 2) << r.output;

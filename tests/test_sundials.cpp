@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "core/force_terms.h"
+#include "core/types.h"
 #include "solvers/sundials_cvode.h"
 #include "solvers/sundials_ida.h"
 
 namespace rq {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------------------------
 // closed forms and helpers

@@ -15,13 +15,13 @@
 #include "core/modal/mode_selection.h"
 #include "core/structure/assembly.h"
 #include "core/structure/sections.h"
+#include "core/types.h"
 #include "solvers/exact_modal.h"
 #include "solvers/newmark.h"
 
 namespace rq {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 TEST(SineWave, IsTheSeedInputAndZeroOutsideItsWaves) {
   const excitation::SineWave w{5.4, 1.0, 5, 0.0};

@@ -49,7 +49,7 @@ namespace st = structure;
 
 constexpr double kLength = 50.0;     // m, each beam
 constexpr int kElements = 50;        // 1 m elements
-constexpr double kE = 3.0e10;        // Pa
+constexpr double kBeamE = 3.0e10;        // Pa
 constexpr double kI = 5.0;           // m^4, both bending planes
 constexpr double kArea = 4.0;        // m^2
 constexpr double kDensity = 2500.0;  // kg/m^3 -> 1e4 kg/m
@@ -75,7 +75,7 @@ st::Model TwoBeams(double i_factor, int elements = kElements) {
   st::Model m;
   st::Material mat;
   mat.id = 1;
-  mat.youngs_modulus_Pa = kE;
+  mat.youngs_modulus_Pa = kBeamE;
   mat.poisson_ratio = 0.2;
   mat.density_kg_per_m3 = kDensity;
   m.materials.push_back(mat);
@@ -111,7 +111,7 @@ st::Model TwoBeams(double i_factor, int elements = kElements) {
 
 // deflection at x of a simply supported EB beam under a downward load P at a (m, + down).
 double SimplySupported(double P, double a, double x) {
-  const double L = kLength, EI = kE * kI;
+  const double L = kLength, EI = kBeamE * kI;
   if (x > a) return SimplySupported(P, L - a, L - x);
   const double b = L - a;
   return P * b * x * (L * L - b * b - x * x) / (6.0 * L * EI);

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/types.h"
 #include "core/modal/modal_analysis.h"
 #include "core/structure/assembly.h"
 #include "core/structure/model.h"
@@ -18,7 +19,6 @@ namespace st = structure;
 using st::Model;
 using st::Section;
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kE = 2.1e11;    // Pa, steel
 constexpr double kRho = 7850.0;  // kg/m^3
 constexpr double kNu = 0.3;

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/types.h"
 #include "core/contact/creep.h"
 #include "core/contact/fastsim.h"
 #include "core/contact/hertz.h"
@@ -14,10 +15,9 @@ namespace rq::verification {
 namespace {
 
 namespace ct = rq::contact;
-constexpr double kPi = std::numbers::pi;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-Check Make(const std::string& group, const std::string& name, const std::string& ref,
+Check MakeContactCheck(const std::string& group, const std::string& name, const std::string& ref,
            double computed, double expected, double limit, const std::string& unit,
            bool absolute = false) {
   return Check{group, name, ref, computed, expected, limit, absolute, unit};
@@ -56,9 +56,9 @@ Checks HertzChecks() {
     const double R = 0.05, N = 1e4;
     const ct::HertzState s = ct::HertzContact(0.5 / R, 0.5 / R).AtForce(N);
     const double a = std::cbrt(3.0 * N * R / (4.0 * e_star));
-    out.push_back(Make(g, "sphere R 0.05 m, 10 kN: contact radius", "Hertz closed form",
+    out.push_back(MakeContactCheck(g, "sphere R 0.05 m, 10 kN: contact radius", "Hertz closed form",
                        s.a_m * 1e3, a * 1e3, 16 * kEps, "mm"));
-    out.push_back(Make(g, "sphere R 0.05 m, 10 kN: approach", "Hertz closed form a^2/R",
+    out.push_back(MakeContactCheck(g, "sphere R 0.05 m, 10 kN: approach", "Hertz closed form a^2/R",
                        s.approach_m * 1e3, a * a / R * 1e3, 16 * kEps, "mm"));
   }
   {
@@ -69,16 +69,16 @@ Checks HertzChecks() {
     const HertzQuadrature q = HertzIntegrals(s.a_m, s.b_m, s.max_pressure_Pa, e_star);
     const double d = q.delta, A = q.A, B = q.B;
     const std::string ref = "trapezoid quadrature of the Hertz potential (4000 panels)";
-    out.push_back(Make(g, "wheel 0.46 / crown 0.3 m, 100 kN: A from a, b, p0", ref, A,
+    out.push_back(MakeContactCheck(g, "wheel 0.46 / crown 0.3 m, 100 kN: A from a, b, p0", ref, A,
                        c.A_1_per_m, 1e-12, "1/m"));
-    out.push_back(Make(g, "wheel 0.46 / crown 0.3 m, 100 kN: B from a, b, p0", ref, B,
+    out.push_back(MakeContactCheck(g, "wheel 0.46 / crown 0.3 m, 100 kN: B from a, b, p0", ref, B,
                        c.B_1_per_m, 1e-12, "1/m"));
-    out.push_back(Make(g, "wheel 0.46 / crown 0.3 m, 100 kN: approach", ref, s.approach_m * 1e3,
+    out.push_back(MakeContactCheck(g, "wheel 0.46 / crown 0.3 m, 100 kN: approach", ref, s.approach_m * 1e3,
                        d * 1e3, 1e-12, "mm"));
-    out.push_back(Make(g, "wheel 0.46 / crown 0.3 m: N(delta(100 kN))", "identity",
+    out.push_back(MakeContactCheck(g, "wheel 0.46 / crown 0.3 m: N(delta(100 kN))", "identity",
                        h.NormalForce(s.approach_m) * 1e-3, 100.0, 8 * kEps, "kN"));
     const ct::HertzContact fast(c, {}, {}, ct::ShapeSolve::kTable);
-    out.push_back(Make(g, "wheel 0.46 / crown 0.3 m: K_H, table fast path", "exact solve",
+    out.push_back(MakeContactCheck(g, "wheel 0.46 / crown 0.3 m: K_H, table fast path", "exact solve",
                        fast.K_H(), h.K_H(), 3e-10, "N/m^1.5"));
   }
   {
@@ -87,7 +87,7 @@ Checks HertzChecks() {
     const ct::HertzState s = ct::HertzContact(1.0, 1e6).AtForce(1e4);
     const double q = 0.5 * kPi * s.max_pressure_Pa * s.b_m;
     const double b_line = std::sqrt(4.0 * q / (2.0 * 1e6 * kPi * e_star));
-    out.push_back(Make(g, "B/A = 1e6: half-width vs the line contact of the central strip",
+    out.push_back(MakeContactCheck(g, "B/A = 1e6: half-width vs the line contact of the central strip",
                        "Hertz line contact (Johnson §4.3)", s.b_m * 1e3, b_line * 1e3, 1e-5,
                        "mm"));
   }
@@ -102,12 +102,12 @@ Checks CreepChecks() {
     // 1 / (1 / C) round trip: 4 eps)
     const ct::KalkerCoefficients k = ct::KalkerCoefficientsAt(1.0, 0.25);
     const std::string ref = "Kalker (1990) Table E.3, a/b = 1, nu = 0.25";
-    out.push_back(Make(g, "C11 at a/b = 1, nu = 0.25", ref, k.c11, 4.12, 4 * kEps, "-"));
-    out.push_back(Make(g, "C22 at a/b = 1, nu = 0.25", ref, k.c22, 3.67, 4 * kEps, "-"));
-    out.push_back(Make(g, "C23 at a/b = 1, nu = 0.25", ref, k.c23, 1.47, 4 * kEps, "-"));
-    out.push_back(Make(g, "C33 at a/b = 1, nu = 0.25", ref, k.c33, 1.19, 4 * kEps, "-"));
+    out.push_back(MakeContactCheck(g, "C11 at a/b = 1, nu = 0.25", ref, k.c11, 4.12, 4 * kEps, "-"));
+    out.push_back(MakeContactCheck(g, "C22 at a/b = 1, nu = 0.25", ref, k.c22, 3.67, 4 * kEps, "-"));
+    out.push_back(MakeContactCheck(g, "C23 at a/b = 1, nu = 0.25", ref, k.c23, 1.47, 4 * kEps, "-"));
+    out.push_back(MakeContactCheck(g, "C33 at a/b = 1, nu = 0.25", ref, k.c33, 1.19, 4 * kEps, "-"));
     const ct::KalkerCoefficients k2 = ct::KalkerCoefficientsAt(1.0 / 0.3, 0.5);
-    out.push_back(Make(g, "C22 at b/a = 0.3, nu = 0.5", "Kalker (1990) Table E.3", k2.c22,
+    out.push_back(MakeContactCheck(g, "C22 at b/a = 0.3, nu = 0.5", "Kalker (1990) Table E.3", k2.c22,
                        7.51, 4 * kEps, "-"));
   }
   // a wheel r = 0.43 m on a 0.3 m crown under 70 kN, mu = 0.3, steel
@@ -127,16 +127,16 @@ Checks CreepChecks() {
     const double per_unit = -ct::LinearCreep(unit).fx_N;  // |Fx| per unit xi_x
     ct::CreepInput big = in;
     big.xi_x = 100.0 * mu_n / per_unit;
-    out.push_back(Make(g, "Shen-Hedrick-Elkins at beta = 100: |Fx| / (mu N)", "saturation limit",
+    out.push_back(MakeContactCheck(g, "Shen-Hedrick-Elkins at beta = 100: |Fx| / (mu N)", "saturation limit",
                        -ct::ShenHedrickElkinsCreep(big).fx_N / mu_n, 1.0, 1e-3, "-"));
-    out.push_back(Make(g, "Polach at beta = 100: |Fx| / (mu N)", "saturation limit",
+    out.push_back(MakeContactCheck(g, "Polach at beta = 100: |Fx| / (mu N)", "saturation limit",
                        -ct::PolachCreep(big).fx_N / mu_n, 1.0, 1e-3, "-"));
     ct::CreepInput small = in;
     small.xi_x = 1e-6 * mu_n / per_unit;
-    out.push_back(Make(g, "Shen-Hedrick-Elkins at beta = 1e-6: F / F_linear", "linear theory",
+    out.push_back(MakeContactCheck(g, "Shen-Hedrick-Elkins at beta = 1e-6: F / F_linear", "linear theory",
                        ct::ShenHedrickElkinsCreep(small).fx_N / ct::LinearCreep(small).fx_N,
                        1.0, 1e-6, "-"));
-    out.push_back(Make(g, "Shen-Hedrick-Elkins factor at beta = 3 (polynomial branch)",
+    out.push_back(MakeContactCheck(g, "Shen-Hedrick-Elkins factor at beta = 3 (polynomial branch)",
                        "1 / beta branch at 3", ct::ShenHedrickElkinsFactor(3.0), 1.0 / 3.0,
                        4 * kEps, "-"));
   }
@@ -147,21 +147,21 @@ Checks CreepChecks() {
     s.xi_x = 1e-7;
     const ct::FastsimOptions o;
     const double expected = 1.0 + 1.0 / (2.0 * o.n_strips * o.n_strips);
-    out.push_back(Make(g, "FASTSIM xi_x = 1e-7: Fx / Fx_linear", "simplified theory (L1 from C11)",
+    out.push_back(MakeContactCheck(g, "FASTSIM xi_x = 1e-7: Fx / Fx_linear", "simplified theory (L1 from C11)",
                        ct::Fastsim(s, o).fx_N / ct::LinearCreep(s).fx_N, expected, 1e-12, "-"));
     s.xi_x = 0.0;
     s.xi_y = 1e-7;
-    out.push_back(Make(g, "FASTSIM xi_y = 1e-7: Fy / Fy_linear", "simplified theory (L2 from C22)",
+    out.push_back(MakeContactCheck(g, "FASTSIM xi_y = 1e-7: Fy / Fy_linear", "simplified theory (L2 from C22)",
                        ct::Fastsim(s, o).fy_N / ct::LinearCreep(s).fy_N, expected, 1e-12, "-"));
     // full slip: |Fx| = mu N exactly on any grid (the bound is normalised to N)
     ct::CreepInput f = in;
     f.xi_x = 1.0;
-    out.push_back(Make(g, "FASTSIM xi_x = 1 (full slip): -Fx / (mu N)", "Coulomb limit",
+    out.push_back(MakeContactCheck(g, "FASTSIM xi_x = 1 (full slip): -Fx / (mu N)", "Coulomb limit",
                        -ct::Fastsim(f, o).fx_N / mu_n, 1.0, 1e-12, "-"));
     // pure spin: Fy has the sign of -phi (Kalker: Fy = -G c^3 C23 phi)
     ct::CreepInput sp = in;
     sp.phi_1_per_m = 1.0;
-    out.push_back(Make(g, "FASTSIM pure spin phi = +1 /m: -Fy / (mu N) > 0", "Kalker's sign",
+    out.push_back(MakeContactCheck(g, "FASTSIM pure spin phi = +1 /m: -Fy / (mu N) > 0", "Kalker's sign",
                        -ct::Fastsim(sp, o).fy_N / mu_n, 0.0, 1e-6, "-", false));
     out.back().at_least = true;
     // beta_lin = 1: Polach's closed form is the strip solution (1e-6 covers the
@@ -172,14 +172,14 @@ Checks CreepChecks() {
       m.xi_x = 1.0;
       m.xi_x = mu_n / (-ct::LinearCreep(m).fx_N);
       const double strip = StripSolutionHertzian(m);
-      out.push_back(Make(g, "Polach at beta_lin = 1 vs the simplified theory's strip solution",
+      out.push_back(MakeContactCheck(g, "Polach at beta_lin = 1 vs the simplified theory's strip solution",
                          "strip integral, Hertzian bound", ct::PolachCreep(m).fx_N / strip, 1.0,
                          1e-6, "-"));
       ct::FastsimOptions o40, o160;
       o160.n_strips = o160.n_elements = 160;
       const double e40 = std::abs(ct::Fastsim(m, o40).fx_N / strip - 1.0);
       const double e160 = std::abs(ct::Fastsim(m, o160).fx_N / strip - 1.0);
-      Check c = Make(g, "FASTSIM error 40x40 / 160x160 at beta_lin = 1 (>= 4: order >= 1)",
+      Check c = MakeContactCheck(g, "FASTSIM error 40x40 / 160x160 at beta_lin = 1 (>= 4: order >= 1)",
                      "strip integral, Hertzian bound", e40 / e160, 0.0, 4.0, "-");
       c.at_least = true;
       out.push_back(c);
@@ -189,7 +189,7 @@ Checks CreepChecks() {
     m.xi_x = 1.0;
     m.xi_x = mu_n / (-ct::LinearCreep(m).fx_N);
     const double she = ct::ShenHedrickElkinsCreep(m).fx_N, fs = ct::Fastsim(m, o).fx_N;
-    Check d = Make(g, "reported: |FASTSIM / Shen-Hedrick-Elkins - 1| at beta_linear = 1",
+    Check d = MakeContactCheck(g, "reported: |FASTSIM / Shen-Hedrick-Elkins - 1| at beta_linear = 1",
                    "no assertion (the two theories differ)", std::abs(fs / she - 1.0), 0.0, 0.0,
                    "-");
     d.at_least = true;

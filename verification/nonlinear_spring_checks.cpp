@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/types.h"
 #include "core/nonlinear_springs.h"
 #include "core/structure/assembly.h"
 #include "core/structure/model.h"
@@ -21,10 +22,9 @@
 namespace rq::verification {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 const char* kGroup = "nonlinear spring";
 
-Check Make(const std::string& name, const std::string& reference, double computed,
+Check MakeSpringCheck(const std::string& name, const std::string& reference, double computed,
            double expected, double limit, bool absolute, const std::string& unit) {
   Check c;
   c.group = kGroup;
@@ -104,27 +104,27 @@ Checks SpringLawChecks() {
     BilinearSpringTerm t("bilinear", UnitMap(1, 0), p);
     Pusher push(t);
     push.To(da, steps / 2);
-    out.push_back(Make("bilinear: F(3 d_y), back from 4 d_y", "F_y + k2 (d - d_y)", push.To(3 * dy, 1),
+    out.push_back(MakeSpringCheck("bilinear: F(3 d_y), back from 4 d_y", "F_y + k2 (d - d_y)", push.To(3 * dy, 1),
                        fy + 0.2 * k1 * 2 * dy, 1e-14, false, "N"));
     push.To(da, 1);
     push.ResetEnergy();
     push.To(-da, steps);
     push.To(da, steps);
-    out.push_back(Make("bilinear: work over a closed cycle +-4 d_y", "elastic: 0 (the path retraces)",
+    out.push_back(MakeSpringCheck("bilinear: work over a closed cycle +-4 d_y", "elastic: 0 (the path retraces)",
                        push.energy(), 0.0, 1e-9 * fy * da, true, "J"));
   }
   {  // gap, both directions, dashpot
     const double gap = 0.02, c = 300.0;
     GapSpringTerm up("gap +1", UnitMap(1, 0), k1, gap, +1, c);
     GapSpringTerm dn("gap -1", UnitMap(1, 0), k1, gap, -1, c);
-    out.push_back(Make("gap +1: F at d = 1.5 gap, d' = 0.1", "k1 (d - gap) + c d'",
+    out.push_back(MakeSpringCheck("gap +1: F at d = 1.5 gap, d' = 0.1", "k1 (d - gap) + c d'",
                        up.SpringForce(1.5 * gap, 0.1), k1 * 0.5 * gap + c * 0.1, 1e-14, false, "N"));
-    out.push_back(Make("gap +1: F at d = 0.5 gap (open)", "0", up.SpringForce(0.5 * gap, 0.1), 0.0,
+    out.push_back(MakeSpringCheck("gap +1: F at d = 0.5 gap (open)", "0", up.SpringForce(0.5 * gap, 0.1), 0.0,
                        0.0, true, "N"));
-    out.push_back(Make("gap -1: F at d = -1.5 gap, d' = -0.1", "k1 (d + gap) + c d'",
+    out.push_back(MakeSpringCheck("gap -1: F at d = -1.5 gap, d' = -0.1", "k1 (d + gap) + c d'",
                        dn.SpringForce(-1.5 * gap, -0.1), -k1 * 0.5 * gap - c * 0.1, 1e-14, false,
                        "N"));
-    out.push_back(Make("gap -1: F at d = +1.5 gap (open)", "0", dn.SpringForce(1.5 * gap, 0.0), 0.0,
+    out.push_back(MakeSpringCheck("gap -1: F at d = +1.5 gap (open)", "0", dn.SpringForce(1.5 * gap, 0.0), 0.0,
                        0.0, true, "N"));
   }
   for (const double ratio : {0.1, 0.0}) {  // hysteretic, kinematic hardening and EPP
@@ -134,18 +134,18 @@ Checks SpringLawChecks() {
     Pusher push(t);
     const std::string tag = ratio > 0 ? "hysteretic k2 = 0.1 k1: " : "hysteretic k2 = 0: ";
     push.To(3 * dy, 3 * steps / 8);
-    out.push_back(Make(tag + "F(3 d_y), first loading", "envelope F_y + k2 (d - d_y)",
+    out.push_back(MakeSpringCheck(tag + "F(3 d_y), first loading", "envelope F_y + k2 (d - d_y)",
                        push.To(3 * dy, 1), fy + k2 * 2 * dy, 1e-13, false, "N"));
     const double fmax = push.To(da, steps / 8);
-    out.push_back(Make(tag + "F(+d_a), d_a = 4 d_y", "k2 d_a + F_y (1 - k2/k1)", fmax,
+    out.push_back(MakeSpringCheck(tag + "F(+d_a), d_a = 4 d_y", "k2 d_a + F_y (1 - k2/k1)", fmax,
                        k2 * da + c_off, 1e-13, false, "N"));
     // back by 1.5 d_y: still elastic (the elastic range is 2 F_y wide)
-    out.push_back(Make(tag + "F(d_a - 1.5 d_y) after the reversal", "F_max - 1.5 F_y (elastic)",
+    out.push_back(MakeSpringCheck(tag + "F(d_a - 1.5 d_y) after the reversal", "F_max - 1.5 F_y (elastic)",
                        push.To(da - 1.5 * dy, 300), fmax - 1.5 * fy, 1e-12, false, "N"));
-    out.push_back(Make(tag + "F(d_a - 3 d_y) after the reversal", "lower branch k2 d - F_y (1 - k2/k1)",
+    out.push_back(MakeSpringCheck(tag + "F(d_a - 3 d_y) after the reversal", "lower branch k2 d - F_y (1 - k2/k1)",
                        push.To(da - 3 * dy, 300), k2 * (da - 3 * dy) - c_off, 1e-12, false, "N"));
     const double fmin = push.To(-da, steps);
-    out.push_back(Make(tag + "F(-d_a)", "-(k2 d_a + F_y (1 - k2/k1))", fmin, -(k2 * da + c_off),
+    out.push_back(MakeSpringCheck(tag + "F(-d_a)", "-(k2 d_a + F_y (1 - k2/k1))", fmin, -(k2 * da + c_off),
                        1e-13, false, "N"));
     push.To(da, steps);  // the first full cycle ends at +d_a
     push.ResetEnergy();
@@ -153,7 +153,7 @@ Checks SpringLawChecks() {
     push.To(da, steps);
     const double loop = 4 * c_off * (da - dy);
     // 4 kinks in the loop
-    out.push_back(Make(tag + "dissipated energy per cycle +-4 d_y",
+    out.push_back(MakeSpringCheck(tag + "dissipated energy per cycle +-4 d_y",
                        "loop area 4 F_y (1 - k2/k1)(d_a - d_y)", push.energy(), loop,
                        4 * kink_error / loop + 1e-12, false, "J"));
   }
@@ -195,9 +195,9 @@ Checks ElastoPlasticSdofChecks() {
     const double amp = std::hypot(r.d - r.history0, r.v / omega);
     std::ostringstream tag;
     tag << name << " (" << r.steps << " steps, " << r.events << " events): ";
-    out.push_back(Make(tag.str() + "plastic deformation", ref, r.history0, 2 * dy, tol_p, true, "m"));
-    out.push_back(Make(tag.str() + "amplitude after yield", "F_y / k1", amp, dy, tol_d, true, "m"));
-    out.push_back(Make(tag.str() + "d(5 s)", "d_max - d_y + d_y cos(omega (t - t_p))", r.d, d_exact,
+    out.push_back(MakeSpringCheck(tag.str() + "plastic deformation", ref, r.history0, 2 * dy, tol_p, true, "m"));
+    out.push_back(MakeSpringCheck(tag.str() + "amplitude after yield", "F_y / k1", amp, dy, tol_d, true, "m"));
+    out.push_back(MakeSpringCheck(tag.str() + "d(5 s)", "d_max - d_y + d_y cos(omega (t - t_p))", r.d, d_exact,
                        tol_d, true, "m"));
   };
   // order-p methods: phase error <= (omega h)^p / 12 per radian (the trapezoidal rule's
@@ -233,7 +233,7 @@ Checks ElastoPlasticSdofChecks() {
     std::ostringstream name;
     name << "exact m=" << m << ": observed order of d(5 s), h = T/" << std::round(1 / h0)
          << " and T/" << std::round(2 / h0) << " (errors " << err[0] << ", " << err[1] << " m)";
-    out.push_back(Make(name.str(), "2m for the exact scheme of degree m",
+    out.push_back(MakeSpringCheck(name.str(), "2m for the exact scheme of degree m",
                        std::log2(err[0] / err[1]), 2.0 * m, 0.15, true, ""));
   }
   {
@@ -289,11 +289,11 @@ Checks GapBounceChecks() {
     const double tol_d = tol_v * (1 / omega_c + (t_end - t_out));
     std::ostringstream tag;
     tag << "gap bounce, exact m=" << m << ", h = " << h << " s: ";
-    out.push_back(Make(tag.str() + "switching events located", "contact and release", r.events, 2,
+    out.push_back(MakeSpringCheck(tag.str() + "switching events located", "contact and release", r.events, 2,
                        0.0, true, ""));
-    out.push_back(Make(tag.str() + "rebound velocity", "-v0 (elastic contact)", r.v, v_exact, tol_v,
+    out.push_back(MakeSpringCheck(tag.str() + "rebound velocity", "-v0 (elastic contact)", r.v, v_exact, tol_v,
                        true, "m/s"));
-    out.push_back(Make(tag.str() + "d(0.3 s)", "gap - v0 (t - t1 - pi/omega_c)", r.d, d_exact, tol_d,
+    out.push_back(MakeSpringCheck(tag.str() + "d(0.3 s)", "gap - v0 (t - t1 - pi/omega_c)", r.d, d_exact, tol_d,
                        true, "m"));
   }
   return out;
@@ -385,16 +385,16 @@ Checks FullModalSpringChecks() {
   const double limit = 5 * steps * 1e-12;
   const double scale = qf.q.cwiseAbs().maxCoeff();
   Checks out;
-  out.push_back(Make("2 dof, newmark full vs modal (all modes): max |q| difference at 2 s / max |q|",
+  out.push_back(MakeSpringCheck("2 dof, newmark full vs modal (all modes): max |q| difference at 2 s / max |q|",
                      "Newmark commutes with q = phi z", (qf.q - back).cwiseAbs().maxCoeff() / scale,
                      0.0, limit, true, ""));
-  out.push_back(Make("2 dof, newmark full vs modal: plastic deformation of spring 7",
+  out.push_back(MakeSpringCheck("2 dof, newmark full vs modal: plastic deformation of spring 7",
                      "the same spring in both coordinates", qm.history[0], qf.history[0], limit,
                      false, "m"));
   // the run must yield: the plastic deformation is at least a tenth of d_y
-  out.push_back(Make("2 dof: spring 7 yielded (|d_p| / d_y >= 0.1)", "the check must bite",
+  out.push_back(MakeSpringCheck("2 dof: spring 7 yielded (|d_p| / d_y >= 0.1)", "the check must bite",
                      std::abs(qf.history[0]) / 0.02 >= 0.1 ? 1.0 : 0.0, 1.0, 0.0, true, ""));
-  out.push_back(Make("2 dof: the 0.04 m gap of spring 8 closed (max u2 / gap >= 1)",
+  out.push_back(MakeSpringCheck("2 dof: the 0.04 m gap of spring 8 closed (max u2 / gap >= 1)",
                      "the check must bite", max_u2 / 0.04 >= 1.0 ? 1.0 : 0.0, 1.0, 0.0, true, ""));
   return out;
 }

@@ -24,10 +24,10 @@ namespace st = rq::structure;
 using Eigen::Vector3d;
 
 // 60 kg rail (rail_checks.h)
-constexpr double kE = 2.06e11, kNu = 0.3, kRho = 7850.0;
+constexpr double kRailE = 2.06e11, kRailNu = 0.3, kRailRho = 7850.0;
 constexpr double kA = 7.75e-3, kIy = 3.09e-5, kIz = 5.12e-6, kJ = 2.0e-6;
-constexpr double kG = kE / (2.0 * (1.0 + kNu));
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kRailG = kRailE / (2.0 * (1.0 + kRailNu));
+constexpr double kRailEps = std::numeric_limits<double>::epsilon();
 
 std::string Str(const char* a, double v, const char* b = "") {
   std::ostringstream os;
@@ -35,7 +35,7 @@ std::string Str(const char* a, double v, const char* b = "") {
   return os.str();
 }
 
-Check Make(const std::string& name, const std::string& ref, double computed, double expected,
+Check MakeRailCheck(const std::string& name, const std::string& ref, double computed, double expected,
            double limit, bool absolute, const std::string& unit) {
   return Check{"rail", name, ref, computed, expected, limit, absolute, unit};
 }
@@ -43,7 +43,7 @@ Check Make(const std::string& name, const std::string& ref, double computed, dou
 // materials 1 (rail steel), 2 (concrete); section 1 the rail (shear areas as given).
 st::Model RailModel(double shear_area_m2 = 0.0) {
   st::Model m;
-  m.materials.push_back({1, kE, std::nullopt, kNu, kRho});
+  m.materials.push_back({1, kRailE, std::nullopt, kRailNu, kRailRho});
   m.materials.push_back({2, 3.0e10, std::nullopt, 0.2, 2500.0});
   m.sections.push_back({1, kA, kIy, kIz, kJ, shear_area_m2, shear_area_m2});
   return m;
@@ -129,13 +129,13 @@ Checks RailFoundationChecks() {
     const st::RailLineMap map(m, s, 1);
     for (int plane = 0; plane < 2; ++plane) {
       const bool vertical = plane == 0;
-      const double k = vertical ? kv : kl, ei = kE * (vertical ? kIy : kIz);
+      const double k = vertical ? kv : kl, ei = kRailE * (vertical ? kIy : kIz);
       const Vector3d load = vertical ? Vector3d(0, -p, 0) : Vector3d(p, 0, 0);
       const Vector u = Solve(s.stiffness, map.GeneralizedForce(15.0, 0, 0, load));
       const double w0 = Hetenyi(p, k, ei, 0.0), tol = HetenyiTolerance(k, ei, h, length);
       for (double x : kOffsets) {
         const double got = map.SectionDisplacement(u, 15.0 + x, 0, 0)[vertical ? 1 : 0];
-        out.push_back(Make(Str(vertical ? "vertical point load, deflection at x = "
+        out.push_back(MakeRailCheck(Str(vertical ? "vertical point load, deflection at x = "
                                         : "lateral point load, deflection at x = ",
                                x, " m"),
                            "Hetényi (1946) infinite beam on a Winkler foundation",
@@ -153,7 +153,7 @@ Checks RailFoundationChecks() {
   // of the largest nodal error must be 2 (next term (lambda h)^2 ~ 3 % of it: +-0.1).
   {
     const double kr = 1.0e5, torque = 1.0e3, len = 10.0;
-    const double lambda = std::sqrt(kr / (kG * kJ));
+    const double lambda = std::sqrt(kr / (kRailG * kJ));
     const auto exact = [&](double x) {
       return torque / kr * (1.0 - std::cosh(lambda * (len - x)) / std::cosh(lambda * len));
     };
@@ -182,12 +182,12 @@ Checks RailFoundationChecks() {
                      std::fabs(map.SectionDisplacement(u, k * hh, 0, 0)[2] - exact(k * hh)));
       if (level == 1)
         for (double x : {0.37, 1.23, 2.5, 5.0, 10.0})
-          out.push_back(Make(Str("uniform torque, roll at s = ", x, " m"),
+          out.push_back(MakeRailCheck(Str("uniform torque, roll at s = ", x, " m"),
                              "torsion member on a rotational foundation, closed form",
                              1e3 * map.SectionDisplacement(u, x, 0, 0)[2], 1e3 * exact(x),
                              1e3 * std::pow(lambda * hh, 2) * torque / kr, true, "mrad"));
     }
-    out.push_back(Make("uniform torque, observed order of the roll (h = 0.2, 0.1 m)",
+    out.push_back(MakeRailCheck("uniform torque, observed order of the roll (h = 0.2, 0.1 m)",
                        "linear elements: order 2", std::log2(nodal_error[0] / nodal_error[1]), 2.0,
                        0.1, true, ""));
   }
@@ -229,7 +229,7 @@ Checks RailFoundationChecks() {
         }
     }
     // 4-point Gauss sums of products: a few ulp of the block's largest entry
-    out.push_back(Make("foundation element matrices K, C (Euler-Bernoulli, ground)",
+    out.push_back(MakeRailCheck("foundation element matrices K, C (Euler-Bernoulli, ground)",
                        "Cook et al. (2002) consistent foundation k L/420 [156 22L 54 -13L ...]",
                        worst, 0.0, 1e-14, true, "relative"));
   }
@@ -260,11 +260,11 @@ Checks RailMapChecks() {
     m.FixAll(0);
     const st::AssembledStructure s = st::Assemble(m);
     const st::RailLineMap map(m, s, 1);
-    const double shear = timo ? 1.0 / (kG * as) : 0.0;
+    const double shear = timo ? 1.0 / (kRailG * as) : 0.0;
     const auto exact = [&](double x, double y, double z) {
-      const double v = fl * (x * x * (3 * len - x) / (6 * kE * kIz) + x * shear);
-      const double w = fv * (x * x * (3 * len - x) / (6 * kE * kIy) + x * shear);
-      const double th = (mr - z0 * fl + y0 * fv) * x / (kG * kJ);
+      const double v = fl * (x * x * (3 * len - x) / (6 * kRailE * kIz) + x * shear);
+      const double w = fv * (x * x * (3 * len - x) / (6 * kRailE * kIy) + x * shear);
+      const double th = (mr - z0 * fl + y0 * fv) * x / (kRailG * kJ);
       return Vector3d(v - z * th, w + y * th, th);
     };
     // exact nodal values in global axes: v' or the Timoshenko section rotation
@@ -274,8 +274,8 @@ Checks RailMapChecks() {
     for (int k = 1; k <= 10; ++k) {
       const double x = len * k / 10;
       const Vector3d sec = exact(x, 0, 0);
-      const double dv = fl * (x * (2 * len - x) / (2 * kE * kIz)),
-                   dw = fv * (x * (2 * len - x) / (2 * kE * kIy));
+      const double dv = fl * (x * (2 * len - x) / (2 * kRailE * kIz)),
+                   dw = fv * (x * (2 * len - x) / (2 * kRailE * kIy));
       const Vector3d u_loc(0.0, sec[0], sec[1]), th_loc(sec[2], -dw, dv);
       const Vector3d u = r.transpose() * u_loc, th = r.transpose() * th_loc;
       for (int d = 0; d < 3; ++d) {
@@ -285,7 +285,7 @@ Checks RailMapChecks() {
     }
     const Vector u = Solve(s.stiffness, map.GeneralizedForce(len, y0, z0, Vector3d(fl, fv, mr)));
     const double kappa = Condition(s.stiffness);
-    const double solve_limit = s.size() * kappa * kEps * u.norm();
+    const double solve_limit = s.size() * kappa * kRailEps * u.norm();
     const char* kind = timo ? "Timoshenko" : "Euler-Bernoulli";
     double map_err = 0, solve_err = 0, scale = exact_q.cwiseAbs().maxCoeff();
     for (const auto& pt : points) {
@@ -297,11 +297,11 @@ Checks RailMapChecks() {
           std::max(solve_err,
                    (map.SectionDisplacement(u, pt[0], pt[1], pt[2]) - want).cwiseAbs().maxCoeff());
     }
-    out.push_back(Make(std::string("cantilever map between nodes, exact nodal values, ") + kind,
+    out.push_back(MakeRailCheck(std::string("cantilever map between nodes, exact nodal values, ") + kind,
                        "closed-form cantilever: cubic bending + shear, linear twist", map_err, 0.0,
                        1e-13 * scale, true, "m"));
     out.push_back(
-        Make(Str("cantilever solved, section motion at 5 points, kappa(K) = ", kappa) + ", " + kind,
+        MakeRailCheck(Str("cantilever solved, section motion at 5 points, kappa(K) = ", kappa) + ", " + kind,
              "closed-form cantilever: cubic bending + shear, linear twist", solve_err, 0.0,
              solve_limit, true, "m"));
   }
@@ -329,7 +329,7 @@ Checks RailMapChecks() {
       err = std::max(
           err, (map.SectionDisplacement(q, pt[0], pt[1], pt[2]) - want).cwiseAbs().maxCoeff());
     }
-    out.push_back(Make(slaves ? "rigid motion of a line of rigid-link slaves, 5 section points"
+    out.push_back(MakeRailCheck(slaves ? "rigid motion of a line of rigid-link slaves, 5 section points"
                               : "rigid motion of a free line, 5 section points",
                        "rigid-body kinematics u = a + theta x r", err, 0.0,
                        1e-13 * q.cwiseAbs().maxCoeff(), true, "m"));
@@ -348,7 +348,7 @@ Checks RailMapChecks() {
 // same matrices by two routes, to round-off (1e-12).
 Checks RailOnTrackChecks() {
   Checks out;
-  const double k = 4.0e7, p = 1.0e5, len = 30.0, h = 0.1, ei = kE * kIy;
+  const double k = 4.0e7, p = 1.0e5, len = 30.0, h = 0.1, ei = kRailE * kIy;
   st::LineFoundation f;
   f.vertical_N_per_m2 = k;
   f.to_line = 2;
@@ -380,13 +380,13 @@ Checks RailOnTrackChecks() {
         // b's section point under a's node axis: (y, z) = (0, 0.2)
         const double d = ra.SectionDisplacement(u, 15 + x, 0, 0)[1] -
                          tb.SectionDisplacement(u, 15 + x, 0, 0.2)[1];
-        out.push_back(Make(Str("rail on track, relative deflection at x = ", x, " m"),
+        out.push_back(MakeRailCheck(Str("rail on track, relative deflection at x = ", x, " m"),
                            "Hetényi (1946) with 2k: EI d^(4) + 2k d = -2P delta", 1e3 * d,
                            -2e3 * Hetenyi(p, 2 * k, ei, x), 1e3 * tol * d0, true, "mm"));
       }
       const double sum =
           ra.SectionDisplacement(u, 15, 0, 0)[1] + tb.SectionDisplacement(u, 15, 0, 0)[1];
-      out.push_back(Make("rail on track, w_a + w_b at the load", "antisymmetry", 1e3 * sum, 0.0,
+      out.push_back(MakeRailCheck("rail on track, w_a + w_b at the load", "antisymmetry", 1e3 * sum, 0.0,
                          1e3 * tol * d0, true, "mm"));
       continue;
     }
@@ -399,7 +399,7 @@ Checks RailOnTrackChecks() {
     const st::RailLineMap rg(g, sg, 1);
     const Vector ug = Solve(sg.stiffness, rg.GeneralizedForce(15.0, 0, 0, Vector3d(0, -p, 0)));
     for (double x : {0.0, 0.85})
-      out.push_back(Make(Str("rail on a held track vs on the ground, deflection at x = ", x, " m"),
+      out.push_back(MakeRailCheck(Str("rail on a held track vs on the ground, deflection at x = ", x, " m"),
                          "the same foundation by two routes",
                          1e3 * ra.SectionDisplacement(u, 15 + x, 0, 0)[1],
                          1e3 * rg.SectionDisplacement(ug, 15 + x, 0, 0)[1], 1e-12, false, "mm"));
@@ -461,26 +461,26 @@ Checks StaticCorrectionChecks() {
     const modal::StaticCorrection corr(s.stiffness, kept);
     const modal::StaticCorrectionReport r = modal::ReportStaticCorrection(corr, f, a);
     const double tail = std::fabs(terms.tail(terms.size() - n).sum()) / std::fabs(total);
-    out.push_back(Make(Str("rail on pads: error of the reduced deflection, n = ", n, " modes"),
+    out.push_back(MakeRailCheck(Str("rail on pads: error of the reduced deflection, n = ", n, " modes"),
                        "tail of the full dense spectrum (Eigen dense generalized solver)",
-                       r.error_without, tail, 10 * kappa_w * kEps, true, ""));
+                       r.error_without, tail, 10 * kappa_w * kRailEps, true, ""));
     double bound = 0;
     for (int i = 0; i < a.size(); ++i)
       bound +=
           std::fabs(a[i]) * std::max(std::fabs(r.check.reduced[i]), std::fabs(r.check.full[i]));
-    out.push_back(Make(Str("rail on pads: error with the static correction, n = ", n, " modes"),
+    out.push_back(MakeRailCheck(Str("rail on pads: error with the static correction, n = ", n, " modes"),
                        "mode-acceleration identity: exact but for round-off", r.error_with, 0.0,
-                       4 * kEps * bound / std::fabs(r.full), true, ""));
+                       4 * kRailEps * bound / std::fabs(r.full), true, ""));
     if (n != 20) continue;
     const double g = corr.ResidualFlexibility(a)(0, 0);
     const Vector flex = ta.cwiseAbs2().cwiseQuotient(w2);
-    out.push_back(Make("rail on pads: residual flexibility at the wheel, n = 20",
+    out.push_back(MakeRailCheck("rail on pads: residual flexibility at the wheel, n = 20",
                        "tail of the dense spectrum", g * 1e9, flex.tail(w2.size() - n).sum() * 1e9,
-                       10 * kappa_w * kEps * flex.sum() * 1e9, true, "mm/MN"));
+                       10 * kappa_w * kRailEps * flex.sum() * 1e9, true, "mm/MN"));
     const Vector full_dense = Matrix(s.stiffness).llt().solve(f);
     out.push_back(
-        Make(Str("rail on pads: full deflection, LDLT vs dense Cholesky, kappa(K) = ", kappa),
-             "Eigen dense LLT", 1e3 * r.full, 1e3 * a.dot(full_dense), s.size() * kappa * kEps,
+        MakeRailCheck(Str("rail on pads: full deflection, LDLT vs dense Cholesky, kappa(K) = ", kappa),
+             "Eigen dense LLT", 1e3 * r.full, 1e3 * a.dot(full_dense), s.size() * kappa * kRailEps,
              false, "mm"));
   }
   return out;
@@ -518,7 +518,7 @@ Checks RailTrackRigidModeChecks() {
         if (scale[i] > 0) worst = std::max(worst, std::fabs(kr[i]) / scale[i]);
     }
     if (tie)
-      out.push_back(Make("free rail on a free track: K r of the 6 rigid motions",
+      out.push_back(MakeRailCheck("free rail on a free track: K r of the 6 rigid motions",
                          "rigid motions do no work", worst, 0.0, 1e-13, true, "relative"));
     modal::ModalOptions o;
     o.n_modes = 10;
@@ -535,7 +535,7 @@ Checks RailTrackRigidModeChecks() {
     name << "free rail on a free track" << (tie ? ", longitudinal tie" : "")
          << ": modes at omega = 0 (largest |omega^2| " << largest_zero << ", next "
          << modes.omega_squared[zero] << " rad^2/s^2)";
-    out.push_back(Make(name.str(), "6 rigid motions (+1 longitudinal slide without a tie)", zero,
+    out.push_back(MakeRailCheck(name.str(), "6 rigid motions (+1 longitudinal slide without a tie)", zero,
                        tie ? 6 : 7, 0.0, true, ""));
   }
   return out;

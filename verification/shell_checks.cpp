@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/types.h"
 #include "core/modal/modal_analysis.h"
 #include "core/structure/assembly.h"
 #include "core/structure/model.h"
@@ -29,10 +30,9 @@ using st::ShellProperties;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using V3 = Eigen::Vector3d;
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kShear = 5.0 / 6.0;
 
-Check Make(const std::string& name, const std::string& ref, double got, double want, double limit,
+Check MakeShellCheck(const std::string& name, const std::string& ref, double got, double want, double limit,
            const std::string& unit, bool absolute = false) {
   Check c;
   c.group = "shell";
@@ -188,14 +188,14 @@ Checks ShellPlateFrequencyChecks() {
       name << "SS plate a/t = " << ratio << ", 40x40, mode " << i + 1 << " (m,n) = (" << mn[i][0]
            << "," << mn[i][1] << ")";
       // 1 %: the brief's accuracy target; the Mindlin-Kirchhoff gap is <= 0.2 % at a/t = 100
-      out.push_back(Make(name.str(), "Kirchhoff closed form (Leissa 1969)", std::sqrt(w2(i)),
+      out.push_back(MakeShellCheck(name.str(), "Kirchhoff closed form (Leissa 1969)", std::sqrt(w2(i)),
                          KirchhoffOmega(p, 1.0, mn[i][0], mn[i][1]), 0.01, "rad/s"));
     }
   }
   // against each plate's own Mindlin answer: a locking element's error grows with (a/t)^2
   // (a ratio ~100 here); MITC4's stays the O(h^2) bending error. 5 % allows the shear part
   // of that error, relatively O((t/h)^2) <= 0.16 at a/t = 100 times a small coefficient.
-  out.push_back(Make("SS plate 40x40 fundamental: error vs Mindlin, a/t = 1000 over a/t = 100",
+  out.push_back(MakeShellCheck("SS plate 40x40 fundamental: error vs Mindlin, a/t = 1000 over a/t = 100",
                      "no locking: same error", fe_error[1] / fe_error[0], 1.0, 0.05, "-"));
   return out;
 }
@@ -219,17 +219,17 @@ Checks ShellConvergenceChecks() {
       std::ostringstream name;
       name << "SS plate a/t = 100 fundamental, " << mass << " mass: rate " << meshes[k - 1] << "->"
            << meshes[k];
-      out.push_back(Make(name.str(), "h^2 (bilinear elements)", std::log2(e[k - 1] / e[k]), 2.0,
+      out.push_back(MakeShellCheck(name.str(), "h^2 (bilinear elements)", std::log2(e[k - 1] / e[k]), 2.0,
                          0.2, "-", true));
     }
     // the finest mesh's own error, C (k h)^2 with (k h)^2 = 2 pi^2 / 32^2 = 0.019: 2e-3
     // allows C up to 0.1
-    out.push_back(Make("SS plate a/t = 100 fundamental, " + mass + " mass, 32x32",
+    out.push_back(MakeShellCheck("SS plate a/t = 100 fundamental, " + mass + " mass, 32x32",
                        "Mindlin closed form (Mindlin 1951)", w[2], exact, 2e-3, "rad/s"));
     // Richardson with order 2, the limit the sequence converges to: it leaves -B h^4 / 4 of
     // e = A h^2 + B h^4, i.e. c e_16 (k h_16)^2 / 4 = 8e-5 c; 1e-5 allows |c| <= 0.12, and
     // the 16->32 rate above (2 + 0.084 c) says c ~ 0.04.
-    out.push_back(Make("Richardson limit 16/32, " + mass + " mass",
+    out.push_back(MakeShellCheck("Richardson limit 16/32, " + mass + " mass",
                        "Mindlin closed form (Mindlin 1951)", w[2] + (w[2] - w[1]) / 3, exact, 1e-5,
                        "rad/s"));
   }
@@ -355,23 +355,23 @@ Checks ShellPatchChecks() {
     // 2002, §7.1; cond = 3.4e7 here, membrane E t against bending D / a^2), resultants
     // (differences over an element) to a few times that
     const double lim = 10 * r.condition * std::numeric_limits<double>::epsilon();
-    out.push_back(Make(name + ": interior nodes, max |error| / max |u|", ref, r.nodal_error, 0, lim,
+    out.push_back(MakeShellCheck(name + ": interior nodes, max |error| / max |u|", ref, r.nodal_error, 0, lim,
                        "-", true));
     const V3 ne = PatchN(p), me = PatchM(p);
     if (c.membrane) {
-      out.push_back(Make(name + ": N_xx, worst element", ref, r.n_worst(0), ne(0), lim, "N/m"));
-      out.push_back(Make(name + ": N_yy, worst element", ref, r.n_worst(1), ne(1), lim, "N/m"));
-      out.push_back(Make(name + ": N_xy, worst element", ref, r.n_worst(2), ne(2), lim, "N/m"));
+      out.push_back(MakeShellCheck(name + ": N_xx, worst element", ref, r.n_worst(0), ne(0), lim, "N/m"));
+      out.push_back(MakeShellCheck(name + ": N_yy, worst element", ref, r.n_worst(1), ne(1), lim, "N/m"));
+      out.push_back(MakeShellCheck(name + ": N_xy, worst element", ref, r.n_worst(2), ne(2), lim, "N/m"));
     }
     if (c.bending) {
-      out.push_back(Make(name + ": M_xx, worst element", ref, r.m_worst(0), me(0), lim, "N m/m"));
-      out.push_back(Make(name + ": M_xy, worst element", ref, r.m_worst(2), me(2), lim, "N m/m"));
+      out.push_back(MakeShellCheck(name + ": M_xx, worst element", ref, r.m_worst(0), me(0), lim, "N m/m"));
+      out.push_back(MakeShellCheck(name + ": M_xy, worst element", ref, r.m_worst(2), me(2), lim, "N m/m"));
       // gamma = w,x + theta_y = 0 exactly, a difference of terms of size k a, a = 0.24 m
-      out.push_back(Make(name + ": max |gamma| / (k a), gamma = Q / (5/6 G t)", ref,
+      out.push_back(MakeShellCheck(name + ": max |gamma| / (k a), gamma = Q / (5/6 G t)", ref,
                          r.shear / (kShear * Shear(p) * p.thickness_m) / (kCurvature * 0.24), 0,
                          lim, "-", true));
     }
-    out.push_back(Make(name + ": max |theta_z - (v,x - u,y)/2| / spin", ref, r.drill / kSpin, 0,
+    out.push_back(MakeShellCheck(name + ": max |theta_z - (v,x - u,y)/2| / spin", ref, r.drill / kSpin, 0,
                        lim, "-", true));
   }
   return out;
@@ -410,9 +410,9 @@ Checks ShellRigidBodyChecks() {
     int zero = 0;
     for (int i = 0; i < 12; ++i) zero += std::abs(w2(i)) <= 1e-6 * w2(11);
     const std::string name = c.name;
-    out.push_back(Make(name + ": modes with |omega^2| <= 1e-6 omega^2_12", "rigid body: 6", zero,
+    out.push_back(MakeShellCheck(name + ": modes with |omega^2| <= 1e-6 omega^2_12", "rigid body: 6", zero,
                        6.0, 0.0, "modes", true));
-    out.push_back(Make(name + ": max |omega^2_1..6| / omega^2_7", "rigid body: 0",
+    out.push_back(MakeShellCheck(name + ": max |omega^2_1..6| / omega^2_7", "rigid body: 0",
                        w2.head(6).cwiseAbs().maxCoeff() / w2(6), 0.0, 1e-6, "-", true));
     Mesh moved = c.mesh;
     for (V3& x : moved.x) x = rot * x + V3(5, -3, 2);
@@ -421,7 +421,7 @@ Checks ShellRigidBodyChecks() {
     for (int i = 6; i < 12; ++i) worst = std::max(worst, std::abs(std::sqrt(w2r(i) / w2(i)) - 1));
     // frequencies of a rigidly moved mesh are the same; round-off ~ eps omega^2_max /
     // omega^2_7 ~ 1e-16 x 1e6 plus the 1e-12 Ritz tolerance
-    out.push_back(Make(name + ": modes 7-12 after a rigid 3D rotation, max |f'/f - 1|",
+    out.push_back(MakeShellCheck(name + ": modes 7-12 after a rigid 3D rotation, max |f'/f - 1|",
                        "invariance under rigid motion", worst, 0.0, 1e-8, "-", true));
   }
   return out;
@@ -466,7 +466,7 @@ Checks ShellCantileverChecks() {
   // in plane: I = t h^3 / 12 about z, A = t h
   const double i_in = kBeamT * std::pow(kBeamW, 3) / 12, area = kBeamT * kBeamW;
   // a tip couple is pure bending: Q4 + incompatible modes reproduce it exactly on rectangles
-  out.push_back(Make("in-plane tip couple, Q4 + incompatible modes, tip v", mh,
+  out.push_back(MakeShellCheck("in-plane tip couple, Q4 + incompatible modes, tip v", mh,
                      ShellBeamTip(kN, st::kUy, 0, 1, false, {}), l * l / (2 * e * i_in), 1e-9,
                      "m"));
   // plain Q4: each element's bending mode carries parasitic shear, stiffness ratio
@@ -476,7 +476,7 @@ Checks ShellCantileverChecks() {
   // adds nothing: its share is O(gamma / G) = 1e-6.
   const double ab = (l / kN) / kBeamW;
   const double q4_ratio = 1 / (1 / (1 - nu * nu) + ab * ab / (2 * (1 + nu)));
-  out.push_back(Make("in-plane tip couple, plain Q4 (gamma = 1e-6 G), tip v",
+  out.push_back(MakeShellCheck("in-plane tip couple, plain Q4 (gamma = 1e-6 G), tip v",
                      "Q4 parasitic-shear closed form on rectangles",
                      ShellBeamTip(kN, st::kUy, 0, 1, false, {false, 1e-6}),
                      q4_ratio * l * l / (2 * e * i_in), 1e-5, "m"));
@@ -487,7 +487,7 @@ Checks ShellCantileverChecks() {
   // shear share P L / (kappa G A) of the tip deflection, which the fully clamped root
   // section (no warping) changes at most by O(1).
   const double bend_in = l * l * l / (3 * e * i_in), shear_in = l / (kShear * g * area);
-  out.push_back(Make("in-plane tip shear, Q4 + incompatible modes, tip v",
+  out.push_back(MakeShellCheck("in-plane tip shear, Q4 + incompatible modes, tip v",
                      "Timoshenko beam 0.1081 x (1 - 1/(4 N^2)) on the bending part",
                      ShellBeamTip(kN, st::kUy, 1, 0, false, {}), bend_in * trapezoid + shear_in,
                      shear_in / (bend_in + shear_in), "m"));
@@ -496,7 +496,7 @@ Checks ShellCantileverChecks() {
   // (plate stiffness D, 1/(1 - nu^2) stiffer), carrying 1 - (5/6)^3 = 42 % of the tip
   // flexibility int M^2 / EI: at most nu^2 x 0.42.
   const double i_out = kBeamW * std::pow(kBeamT, 3) / 12;
-  out.push_back(Make("transverse tip shear, narrow strip (free edges), tip w", mh,
+  out.push_back(MakeShellCheck("transverse tip shear, narrow strip (free edges), tip w", mh,
                      ShellBeamTip(kN, st::kUz, 1, 0, false, {}),
                      l * l * l / (3 * e * i_out) + shear_in,
                      1 - trapezoid + nu * nu * (1 - std::pow(1 - 1.0 / kN, 3)), "m"));
@@ -507,7 +507,7 @@ Checks ShellCantileverChecks() {
   // N a^3 P / (12 D b) = (P L^3 / (3 D b)) / (4 N^2); so tip w = P L^3 / (3 D b) (1 - 1 /
   // (4 N^2)) + P L / (kappa G t b) exactly, to round-off.
   const double d_b = kBeamW * e * std::pow(kBeamT, 3) / (12 * (1 - nu * nu));
-  out.push_back(Make("plate strip in cylindrical bending, tip w",
+  out.push_back(MakeShellCheck("plate strip in cylindrical bending, tip w",
                      "Timoshenko plate strip, 1 - 1/(4 N^2) of mid-point shear",
                      ShellBeamTip(kN, st::kUz, 1, 0, true, {}),
                      l * l * l / (3 * d_b) * trapezoid + shear_in, 1e-9, "m"));

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/types.h"
 #include "core/modal/modal_analysis.h"
 #include "core/structure/assembly.h"
 #include "core/verify.h"
@@ -16,7 +17,6 @@ namespace rq::verification {
 namespace {
 
 namespace st = structure;
-constexpr double kPi = std::numbers::pi;
 
 // local corner bits (x, y, z) of hexahedron node k, the node order of model.h Solid.
 constexpr int kBits[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
@@ -149,14 +149,14 @@ Eigen::Vector3d PatchField(const Eigen::Vector3d& x) {
          2.0;
 }
 
-struct PatchResult {
+struct SolidPatchResult {
   double u_error = 0.0;          // max |u - u_exact| / max |u_exact| over interior nodes
   double worst_normal_Pa = 0.0;  // the normal stress farthest from 2000 Pa
   double worst_shear_Pa = 0.0;   // the shear stress farthest from 400 Pa
 };
 
 // k (3 n_nodes square, DOF 3 node + direction) of the patch mesh.
-PatchResult SolvePatch(const HexMesh& mesh, const SparseMatrix& k, const st::SolidFormulation& f) {
+SolidPatchResult SolvePatch(const HexMesh& mesh, const SparseMatrix& k, const st::SolidFormulation& f) {
   const int n = 3 * static_cast<int>(mesh.x.size());
   std::vector<bool> prescribed(n, false);
   Vector u_given = Vector::Zero(n);
@@ -166,7 +166,7 @@ PatchResult SolvePatch(const HexMesh& mesh, const SparseMatrix& k, const st::Sol
       u_given[3 * i + d] = PatchField(mesh.x[i])[d];
     }
   const Vector u = SolvePrescribed(k, prescribed, u_given, Vector::Zero(n));
-  PatchResult r;
+  SolidPatchResult r;
   double u_max = 0.0;
   for (size_t i = 0; i < mesh.x.size(); ++i) u_max = std::max(u_max, PatchField(mesh.x[i]).norm());
   for (size_t i = 8; i < mesh.x.size(); ++i)
@@ -386,7 +386,7 @@ Checks SolidPatchChecks() {
       RQ_VERIFY(s.Equation(i, d) == 3 * i + d,
                 "patch: node " << i << " dof " << d << " at " << s.Equation(i, d));
   const SparseMatrix& k = s.stiffness;
-  const PatchResult r = SolvePatch(mesh, k, {});
+  const SolidPatchResult r = SolvePatch(mesh, k, {});
   // the element reproduces a linear field exactly, so only round-off errs: K of 48 DOFs
   // with condition ~1e3 leaves ~1e-13 relative; 1e-10 is the brief's exactness.
   const std::string ref = "MacNeal & Harder (1985) Table 2 (exact linear field)";

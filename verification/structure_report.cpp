@@ -28,7 +28,7 @@ namespace {
 using verification::Check;
 using verification::Checks;
 
-std::string Sci(double v) {
+std::string SciFigure(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
@@ -61,7 +61,7 @@ int RunChecksReport(const std::string& title, const std::string& command,
     const auto t0 = std::chrono::steady_clock::now();
     const Checks checks = source.run();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    md << "\n## " << source.title << " (" << Sci(wall) << " s)\n\n"
+    md << "\n## " << source.title << " (" << SciFigure(wall) << " s)\n\n"
        << "| check | reference | computed | expected | error | limit | |\n"
        << "|---|---|---|---|---|---|---|\n";
     for (const Check& c : checks) {
@@ -69,9 +69,9 @@ int RunChecksReport(const std::string& title, const std::string& command,
       if (!c.Passed()) ++failed;
       if (!c.Exercised()) ++not_exercised;
       const std::string kind = c.at_least ? ">= " : c.absolute ? "abs. " : "";
-      md << "| " << c.name << " | " << c.reference << " | " << Sci(c.computed) << " " << c.unit
-         << " | " << (c.at_least ? std::string("-") : Sci(c.expected)) << " | "
-         << (c.Exercised() ? Sci(c.Error()) : std::string("-")) << " | " << kind << Sci(c.limit)
+      md << "| " << c.name << " | " << c.reference << " | " << SciFigure(c.computed) << " " << c.unit
+         << " | " << (c.at_least ? std::string("-") : SciFigure(c.expected)) << " | "
+         << (c.Exercised() ? SciFigure(c.Error()) : std::string("-")) << " | " << kind << SciFigure(c.limit)
          << " | " << (c.Passed() ? "PASS" : c.Exercised() ? "**FAIL**" : "**FAIL (not exercised)**")
          << " |\n";
       all.push_back({{"group", c.group}, {"name", c.name}, {"reference", c.reference},

@@ -15,6 +15,7 @@
 #include "core/modal/modal_reduction.h"
 #include "core/modal/mode_selection.h"
 #include "core/structure/assembly.h"
+#include "core/types.h"
 #include "core/verify.h"
 #include "solvers/exact_modal.h"
 #include "solvers/newmark.h"
@@ -24,7 +25,6 @@ namespace rq::verification {
 namespace {
 
 namespace st = structure;
-constexpr double kPi = std::numbers::pi;
 
 // CPU seconds of this process (the machine is shared: wall time says little)
 double CpuSeconds() {

@@ -7,12 +7,12 @@
 #include <string>
 
 #include "core/contact/kalker.h"
+#include "core/types.h"
 #include "core/verify.h"
 
 namespace rq::contact {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 Flexibilities FlexibilitiesFrom(const CreepInput& in, const KalkerCoefficients& k) {
   const double a = in.a_m, G = in.shear_modulus_Pa, c = std::sqrt(in.a_m * in.b_m);

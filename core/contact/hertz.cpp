@@ -6,15 +6,15 @@
 #include <sstream>
 #include <string>
 
+#include "core/types.h"
 #include "core/verify.h"
 
 namespace rq::contact {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kMaxRatio = 1e10;
 
-[[noreturn]] void Refuse(const std::string& what, double value, const std::string& expected) {
+[[noreturn]] void RefuseHertz(const std::string& what, double value, const std::string& expected) {
   std::ostringstream os;
   os.precision(17);
   os << "contact: " << what << " = " << value << ", expected " << expected;
@@ -23,9 +23,9 @@ constexpr double kMaxRatio = 1e10;
 
 void CheckElastic(const Elastic& b, const char* which) {
   if (!(std::isfinite(b.young_Pa) && b.young_Pa > 0.0))
-    Refuse(std::string(which) + ".young_Pa", b.young_Pa, "a finite value > 0");
+    RefuseHertz(std::string(which) + ".young_Pa", b.young_Pa, "a finite value > 0");
   if (!(b.poisson > -1.0 && b.poisson <= 0.5))
-    Refuse(std::string(which) + ".poisson", b.poisson, "a value in (-1, 0.5]");
+    RefuseHertz(std::string(which) + ".poisson", b.poisson, "a value in (-1, 0.5]");
 }
 
 // K(e), E(e) and the two differences of eq. (4.39) from the arithmetic-geometric mean
@@ -97,13 +97,13 @@ Curvatures WheelOnStraightRail(double wheel_rolling_radius_m,
                                double wheel_lateral_curvature_1_per_m,
                                double rail_lateral_curvature_1_per_m, double min_B_over_A) {
   if (!(std::isfinite(wheel_rolling_radius_m) && wheel_rolling_radius_m > 0.0))
-    Refuse("wheel_rolling_radius_m", wheel_rolling_radius_m, "a finite value > 0");
+    RefuseHertz("wheel_rolling_radius_m", wheel_rolling_radius_m, "a finite value > 0");
   if (!std::isfinite(wheel_lateral_curvature_1_per_m))
-    Refuse("wheel_lateral_curvature_1_per_m", wheel_lateral_curvature_1_per_m, "a finite value");
+    RefuseHertz("wheel_lateral_curvature_1_per_m", wheel_lateral_curvature_1_per_m, "a finite value");
   if (!std::isfinite(rail_lateral_curvature_1_per_m))
-    Refuse("rail_lateral_curvature_1_per_m", rail_lateral_curvature_1_per_m, "a finite value");
+    RefuseHertz("rail_lateral_curvature_1_per_m", rail_lateral_curvature_1_per_m, "a finite value");
   if (!(min_B_over_A > 0.0 && min_B_over_A <= 1.0))
-    Refuse("min_B_over_A", min_B_over_A, "a value in (0, 1]");
+    RefuseHertz("min_B_over_A", min_B_over_A, "a value in (0, 1]");
   Curvatures c;
   c.A_1_per_m = 0.5 / wheel_rolling_radius_m;
   c.B_unfloored_1_per_m = 0.5 * (wheel_lateral_curvature_1_per_m + rail_lateral_curvature_1_per_m);
@@ -115,7 +115,7 @@ Curvatures WheelOnStraightRail(double wheel_rolling_radius_m,
 
 EllipseShape SolveEllipseShape(double ratio) {
   if (!(ratio >= 1.0 && ratio <= kMaxRatio))
-    Refuse("curvature ratio (larger / smaller of A, B)", ratio, "a value in [1, 1e10]");
+    RefuseHertz("curvature ratio (larger / smaller of A, B)", ratio, "a value in [1, 1e10]");
   EllipseShape s;
   s.ratio = ratio;
   if (ratio - 1.0 <= 1e-9) {
@@ -185,7 +185,7 @@ const ShapeTable& Table() {
 
 EllipseShape EllipseShapeFast(double ratio) {
   if (!(ratio >= 1.0 && ratio <= kMaxRatio))
-    Refuse("curvature ratio (larger / smaller of A, B)", ratio, "a value in [1, 1e10]");
+    RefuseHertz("curvature ratio (larger / smaller of A, B)", ratio, "a value in [1, 1e10]");
   const ShapeTable& t = Table();
   const double x = std::log(ratio) / t.h;
   // 4-point Lagrange on nodes i0 .. i0 + 3 around x, shifted inside at the ends.
@@ -213,14 +213,14 @@ HertzContact::HertzContact(double A_1_per_m, double B_1_per_m, const Elastic& bo
                            const Elastic& body2, ShapeSolve solve)
     : A_(A_1_per_m), B_(B_1_per_m) {
   if (!(std::isfinite(A_) && A_ > 0.0))
-    Refuse("A_1_per_m (relative curvature along x)", A_, "a finite value > 0");
+    RefuseHertz("A_1_per_m (relative curvature along x)", A_, "a finite value > 0");
   if (!(std::isfinite(B_) && B_ > 0.0))
-    Refuse("B_1_per_m (relative curvature along y)", B_,
+    RefuseHertz("B_1_per_m (relative curvature along y)", B_,
            "a finite value > 0 (floor B for conformal contact, see WheelOnStraightRail)");
   e_star_ = rq::contact::CombinedModulus(body1, body2);
   const double ratio = std::max(A_, B_) / std::min(A_, B_);
   if (!(ratio <= kMaxRatio))
-    Refuse("curvature ratio (larger / smaller of A, B)", ratio, "a value in [1, 1e10]");
+    RefuseHertz("curvature ratio (larger / smaller of A, B)", ratio, "a value in [1, 1e10]");
   shape_ = solve == ShapeSolve::kExact ? SolveEllipseShape(ratio) : EllipseShapeFast(ratio);
   const double sum = A_ + B_;
   const double kp = shape_.k_prime;
@@ -232,7 +232,7 @@ HertzContact::HertzContact(double A_1_per_m, double B_1_per_m, const Elastic& bo
 
 HertzState HertzContact::AtForce(double normal_force_N) const {
   if (!(std::isfinite(normal_force_N) && normal_force_N >= 0.0))
-    Refuse("normal_force_N", normal_force_N, "a finite value >= 0");
+    RefuseHertz("normal_force_N", normal_force_N, "a finite value >= 0");
   HertzState s;
   s.normal_force_N = normal_force_N;
   if (normal_force_N == 0.0) return s;
@@ -254,7 +254,7 @@ double HertzContact::Stiffness(double approach_m) const {
 }
 
 HertzState HertzContact::AtApproach(double approach_m) const {
-  if (!std::isfinite(approach_m)) Refuse("approach_m", approach_m, "a finite value");
+  if (!std::isfinite(approach_m)) RefuseHertz("approach_m", approach_m, "a finite value");
   HertzState s = AtForce(NormalForce(approach_m));
   if (approach_m > 0.0) s.approach_m = approach_m;
   return s;

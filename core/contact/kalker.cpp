@@ -5,12 +5,12 @@
 #include <sstream>
 #include <string>
 
+#include "core/types.h"
 #include "core/verify.h"
 
 namespace rq::contact {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr int kNodes = 19;  // x = 0.1 .. 1.9
 
 // Kalker (1990) Table E.3: per row C11 (nu = 0, 0.25, 0.5), C22 (...), C23 (...), C33 (...).
@@ -37,7 +37,7 @@ constexpr double kTable[kNodes][4][3] = {
     {{10.7, 11.7, 12.9}, {10.7, 12.8, 16.0}, {12.2, 14.6, 18.0}, {0.795, 0.526, 0.228}},
 };
 
-[[noreturn]] void Refuse(const std::string& what, double value, const std::string& expected) {
+[[noreturn]] void RefuseKalker(const std::string& what, double value, const std::string& expected) {
   std::ostringstream os;
   os.precision(17);
   os << "contact: " << what << " = " << value << ", expected " << expected;
@@ -138,9 +138,9 @@ KalkerCoefficients Asymptote(double g, double nu, bool a_smaller) {
 
 KalkerCoefficients KalkerCoefficientsAt(double a_over_b, double poisson) {
   if (!(std::isfinite(a_over_b) && a_over_b > 0.0))
-    Refuse("a_over_b (contact ellipse semi-axis ratio)", a_over_b, "a finite value > 0");
+    RefuseKalker("a_over_b (contact ellipse semi-axis ratio)", a_over_b, "a finite value > 0");
   if (!(poisson >= 0.0 && poisson <= 0.5))
-    Refuse("poisson (combined, for Kalker's table)", poisson, "a value in [0, 0.5]");
+    RefuseKalker("poisson (combined, for Kalker's table)", poisson, "a value in [0, 0.5]");
   const bool a_smaller = a_over_b <= 1.0;
   const double g = a_smaller ? a_over_b : 1.0 / a_over_b;
   if (g >= 0.1) return AtX(a_smaller ? g : 2.0 - g, poisson);

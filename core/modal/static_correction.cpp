@@ -10,7 +10,7 @@ namespace {
 
 // a pivot of K below this fraction of its diagonal entry is taken as zero (a mechanism),
 // as in modal_analysis.cpp for K - sigma M.
-constexpr double kPivotTolerance = 1e-10;
+constexpr double kStaticPivotTolerance = 1e-10;
 
 std::string Label(const std::function<std::string(int)>& label, int i) {
   if (label) return label(i);
@@ -53,7 +53,7 @@ StaticCorrection::StaticCorrection(const SparseMatrix& stiffness, const Modes& m
   const auto& p = ldlt_.permutationP().indices();
   for (Eigen::Index i = 0; i < n; ++i) {
     const double pivot = d[p[i]], diag = stiffness.coeff(i, i);
-    if (!(pivot > kPivotTolerance * std::fabs(diag))) {
+    if (!(pivot > kStaticPivotTolerance * std::fabs(diag))) {
       std::ostringstream os;
       os << "static correction: K has a pivot " << pivot << " (diagonal " << diag << ") at "
          << Label(dof_label, static_cast<int>(i))

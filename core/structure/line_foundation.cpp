@@ -29,13 +29,13 @@ std::string Label(const RailLine& r) {
   return os.str();
 }
 
-[[noreturn]] void Fail(const std::ostringstream& os) { throw InputError(os.str()); }
+[[noreturn]] void FailFoundation(const std::ostringstream& os) { throw InputError(os.str()); }
 
 void RequireCoefficient(const RailLine& r, const char* name, double v) {
   if (std::isfinite(v) && v >= 0.0) return;
   std::ostringstream os;
   os << Label(r) << ": foundation " << name << " must be a number >= 0, got " << v;
-  Fail(os);
+  FailFoundation(os);
 }
 
 // elements of a and b must lie side by side (header); throws naming both lines.
@@ -46,7 +46,7 @@ void CheckSideBySide(const Model& model, const RailLine& a, const RailLine& b,
   if (a.nodes.size() != b.nodes.size()) {
     os << a.nodes.size() << " nodes against " << b.nodes.size()
        << "; a foundation joins the lines node by node, they need as many nodes";
-    Fail(os);
+    FailFoundation(os);
   }
   for (std::size_t k = 0; k < ea.size(); ++k) {
     const LineElement &x = ea[k], &y = eb[k];
@@ -56,13 +56,13 @@ void CheckSideBySide(const Model& model, const RailLine& a, const RailLine& b,
       os << "element " << k + 1 << " (nodes " << a.nodes[k] << "-" << a.nodes[k + 1] << ") is "
          << x.length_m << " m long against " << y.length_m << " m (nodes " << b.nodes[k] << "-"
          << b.nodes[k + 1] << "); the stations must match within 1 %";
-      Fail(os);
+      FailFoundation(os);
     }
     if (angle > kAngleTolerance || x.axes.row(0).dot(y.axes.row(0)) < 0.0) {
       os << "element " << k + 1 << " (nodes " << a.nodes[k] << "-" << a.nodes[k + 1]
          << ") is not parallel to nodes " << b.nodes[k] << "-" << b.nodes[k + 1]
          << " (sin of the angle " << angle << "); the lines must run side by side";
-      Fail(os);
+      FailFoundation(os);
     }
     for (int end = 0; end < 2; ++end) {
       const int na = end ? x.node_j : x.node_i, nb = end ? y.node_j : y.node_i;
@@ -71,7 +71,7 @@ void CheckSideBySide(const Model& model, const RailLine& a, const RailLine& b,
         os << "node " << a.nodes[k + end] << " is " << along << " m along the line from node "
            << b.nodes[k + end] << "; same-station nodes must face each other (within 1 % of "
            << y.length_m << " m)";
-        Fail(os);
+        FailFoundation(os);
       }
     }
   }
@@ -110,7 +110,7 @@ void AddLineFoundation(const Model& model, int line, const std::unordered_map<in
       os << Label(a) << ": foundation to_line " << *f.to_line << " is not a rail line";
     else if (other == line)
       os << Label(a) << ": foundation to_line is the line itself";
-    if (!os.str().empty()) Fail(os);
+    if (!os.str().empty()) FailFoundation(os);
   }
   std::vector<LineElement> eb;
   if (other >= 0) {

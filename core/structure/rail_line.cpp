@@ -17,7 +17,7 @@ std::string LineLabel(int id, const std::string& name) {
   return os.str();
 }
 
-[[noreturn]] void Fail(const std::ostringstream& os) { throw InputError(os.str()); }
+[[noreturn]] void FailRailLine(const std::ostringstream& os) { throw InputError(os.str()); }
 
 double ShearParameter(double e, double i, double g, double shear_area, double l) {
   return shear_area > 0.0 ? 12.0 * e * i / (g * shear_area * l * l) : 0.0;
@@ -31,7 +31,7 @@ LineStation LocateOn(const std::vector<LineElement>& elements, double length, in
     std::ostringstream os;
     os << LineLabel(id, name) << ": s = " << s << " m is outside the line (0 to " << length
        << " m)";
-    Fail(os);
+    FailRailLine(os);
   }
   s = std::clamp(s, 0.0, length);
   // the last element whose s0 <= s
@@ -58,7 +58,7 @@ std::vector<LineElement> LineElements(const Model& model, int line,
   std::ostringstream os;
   if (r.nodes.size() < 2) {
     os << label << ": needs at least 2 nodes, got " << r.nodes.size();
-    Fail(os);
+    FailRailLine(os);
   }
   const Material* mat = nullptr;
   for (const Material& m : model.materials)
@@ -69,7 +69,7 @@ std::vector<LineElement> LineElements(const Model& model, int line,
   if (!mat || !sec) {
     os << label << ": " << (mat ? "section " : "material ") << (mat ? r.section : r.material)
        << " is not defined";
-    Fail(os);
+    FailRailLine(os);
   }
   const bool timoshenko = sec->shear_area_y_m2 > 0.0 || sec->shear_area_z_m2 > 0.0;
   const double g = timoshenko ? ShearModulus(*mat) : 0.0;
@@ -81,7 +81,7 @@ std::vector<LineElement> LineElements(const Model& model, int line,
       const auto it = node_index.find(r.nodes[k + end]);
       if (it == node_index.end()) {
         os << label << ": node " << r.nodes[k + end] << " is not defined";
-        Fail(os);
+        FailRailLine(os);
       }
       (end == 0 ? e.node_i : e.node_j) = it->second;
     }
@@ -151,7 +151,7 @@ RailLineMap::RailLineMap(const Model& model, const AssembledStructure& s, int li
   if (line < 0) {
     std::ostringstream os;
     os << "rail line " << line_id << " is not defined";
-    Fail(os);
+    FailRailLine(os);
   }
   const int n_full = kDofsPerNode * static_cast<int>(model.nodes.size());
   RQ_VERIFY(s.full_to_free.rows() == n_full,
@@ -234,7 +234,7 @@ RailLineModalMap::RailLineModalMap(const RailLineMap& line, const Matrix& phi)
     std::ostringstream os;
     os << LineLabel(line_id_, name_) << ": mode shapes have " << phi.rows()
        << " rows, the structure " << line.n_free() << " free DOFs";
-    Fail(os);
+    FailRailLine(os);
   }
   const Matrix node_modes = line.NodeRows() * phi;  // (6 n_line_nodes x n_modes), global
   const int n_el = static_cast<int>(elements_.size());

@@ -10,7 +10,7 @@
 namespace rq::structure {
 namespace {
 
-void RequirePositive(const char* shape, int id, const char* name, double v) {
+void RequirePositiveSection(const char* shape, int id, const char* name, double v) {
   if (v > 0.0) return;
   std::ostringstream os;
   os << shape << " section " << id << ": " << name << " must be > 0, got " << v;
@@ -20,8 +20,8 @@ void RequirePositive(const char* shape, int id, const char* name, double v) {
 }  // namespace
 
 Section RectangleSection(int id, double b_m, double h_m) {
-  RequirePositive("rectangle", id, "b", b_m);
-  RequirePositive("rectangle", id, "h", h_m);
+  RequirePositiveSection("rectangle", id, "b", b_m);
+  RequirePositiveSection("rectangle", id, "h", h_m);
   const double a = std::max(b_m, h_m), c = std::min(b_m, h_m), r = c / a;
   Section s;
   s.id = id;
@@ -33,7 +33,7 @@ Section RectangleSection(int id, double b_m, double h_m) {
 }
 
 Section CircleSection(int id, double d_m) {
-  RequirePositive("circle", id, "d", d_m);
+  RequirePositiveSection("circle", id, "d", d_m);
   const double pi = std::numbers::pi, d2 = d_m * d_m;
   Section s;
   s.id = id;
@@ -44,8 +44,8 @@ Section CircleSection(int id, double d_m) {
 }
 
 Section PipeSection(int id, double d_out_m, double t_m) {
-  RequirePositive("pipe", id, "d_out", d_out_m);
-  RequirePositive("pipe", id, "t", t_m);
+  RequirePositiveSection("pipe", id, "d_out", d_out_m);
+  RequirePositiveSection("pipe", id, "t", t_m);
   if (2.0 * t_m > d_out_m) {
     std::ostringstream os;
     os << "pipe section " << id << ": wall t = " << t_m << " exceeds d_out / 2 = " << d_out_m / 2;
@@ -62,10 +62,10 @@ Section PipeSection(int id, double d_out_m, double t_m) {
 }
 
 Section ISection(int id, double h_m, double b_m, double tf_m, double tw_m) {
-  RequirePositive("I", id, "h", h_m);
-  RequirePositive("I", id, "b", b_m);
-  RequirePositive("I", id, "tf", tf_m);
-  RequirePositive("I", id, "tw", tw_m);
+  RequirePositiveSection("I", id, "h", h_m);
+  RequirePositiveSection("I", id, "b", b_m);
+  RequirePositiveSection("I", id, "tf", tf_m);
+  RequirePositiveSection("I", id, "tw", tw_m);
   if (2.0 * tf_m >= h_m || tw_m > b_m) {
     std::ostringstream os;
     os << "I section " << id << ": needs 2 tf < h and tw <= b, got h = " << h_m << ", b = " << b_m

@@ -23,7 +23,7 @@ using Matrix12 = Eigen::Matrix<double, 12, 12>;
 using Row12 = Eigen::Matrix<double, 1, 12>;
 using Matrix16 = Eigen::Matrix<double, 16, 16>;
 
-[[noreturn]] void Fail(const std::ostringstream& os) { throw InputError(os.str()); }
+[[noreturn]] void FailShell(const std::ostringstream& os) { throw InputError(os.str()); }
 
 // the element in its own plane.
 struct Frame {
@@ -62,7 +62,7 @@ Frame MakeFrame(int id, const std::array<Eigen::Vector3d, 4>& x) {
     if (!x[k].allFinite()) {
       std::ostringstream os;
       os << "shell " << id << ": node " << k << " has a non-finite coordinate";
-      Fail(os);
+      FailShell(os);
     }
   const Eigen::Vector3d d02 = x[2] - x[0], d13 = x[3] - x[1];
   const Eigen::Vector3d n = d02.cross(d13);
@@ -71,7 +71,7 @@ Frame MakeFrame(int id, const std::array<Eigen::Vector3d, 4>& x) {
     std::ostringstream os;
     os << "shell " << id << " is degenerate: its diagonals (x2 - x0) x (x3 - x1) span an area of "
        << 0.5 * n.norm() << " m^2 (coincident, collinear or crossed nodes)";
-    Fail(os);
+    FailShell(os);
   }
   Frame f;
   const Eigen::Vector3d e3 = n.normalized();
@@ -92,7 +92,7 @@ Frame MakeFrame(int id, const std::array<Eigen::Vector3d, 4>& x) {
     os << "shell " << id << " is warped: node " << worst << " lies " << warp
        << " m off the mean plane, " << warp / std::sqrt(area) << " of sqrt(area) (at most "
        << kShellMaxWarp << "); split it or flatten it";
-    Fail(os);
+    FailShell(os);
   }
   const Eigen::Vector3d d01 = x[1] - x[0];
   const Eigen::Vector3d e1 = (d01 - d01.dot(e3) * e3).normalized();
@@ -110,7 +110,7 @@ Frame MakeFrame(int id, const std::array<Eigen::Vector3d, 4>& x) {
       std::ostringstream os;
       os << "shell " << id << " is badly shaped: det J = " << det << " m^2 <= 0 at node " << k
          << " (concave, collapsed or nodes not in order round the element)";
-      Fail(os);
+      FailShell(os);
     }
   }
   return f;
@@ -131,7 +131,7 @@ void CheckProperties(int id, const ShellProperties& p, const ShellOptions& o) {
     os << "drilling penalty gamma/G " << o.drilling_penalty_over_G << " must be positive";
   else
     return;
-  Fail(os);
+  FailShell(os);
 }
 
 // plane-stress modulus matrix C (Pa) without the thickness.
