@@ -20,6 +20,11 @@ class ConstantForce final : public ForceTerm {
     for (Eigen::Index i = 0, n = load_.size(); i < n; ++i) out[i] += l[i];
   }
   bool HasJacobian() const override { return true; }
+  bool HasScalarForm() const override { return load_.size() == 1; }
+  double AddForce1(double, double, double, const double*, double f) const override {
+    return f + load_[0];
+  }
+  void Switches1(double, double, double, const double*, double*) const override {}
 
  private:
   Vector load_;
@@ -46,6 +51,15 @@ class GapSpring final : public ForceTerm {
   void Switches(double, const Vector& q, const Vector&, double* s) const override {
     s[0] = q[dof_] - gap_;
   }
+  bool HasScalarForm() const override { return dof_ == 0; }
+  double AddForce1(double, double q, double, const double*, double f) const override {
+    const double pen = q - gap_;
+    if (pen > 0.0) f -= k_ * pen;
+    return f;
+  }
+  void Switches1(double, double q, double, const double*, double* s) const override {
+    s[0] = q - gap_;
+  }
   int dof() const { return dof_; }
   double stiffness() const { return k_; }
   double gap() const { return gap_; }
@@ -68,6 +82,11 @@ class SupportExcitation final : public ForceTerm {
     f += pattern_ * ug_(t);
   }
   bool HasJacobian() const override { return true; }
+  bool HasScalarForm() const override { return pattern_.size() == 1; }
+  double AddForce1(double t, double, double, const double*, double f) const override {
+    return f + pattern_[0] * ug_(t);
+  }
+  void Switches1(double, double, double, const double*, double*) const override {}
 
  private:
   Vector pattern_;

@@ -102,6 +102,14 @@ void BilinearSpringTerm::Switches(double, const Vector& q, const Vector&, double
   s[0] = dy_ - std::fabs(g_.Dot(q));
 }
 
+double BilinearSpringTerm::AddForce1(double, double q, double v, const double*, double f) const {
+  return ApplyForce1(SpringForce(Dot1(q)) + c_ * Dot1(v), f);
+}
+
+void BilinearSpringTerm::Switches1(double, double q, double, const double*, double* s) const {
+  s[0] = dy_ - std::fabs(Dot1(q));
+}
+
 // ---------------------------------------------------------------- gap
 
 GapSpringTerm::GapSpringTerm(std::string name, DeformationMap g, double stiffness_N_per_m,
@@ -135,6 +143,16 @@ void GapSpringTerm::AddJacobian(double, const Vector& q, const Vector&, Triplets
 
 void GapSpringTerm::Switches(double, const Vector& q, const Vector&, double* s) const {
   s[0] = dir_ * g_.Dot(q) - gap_;
+}
+
+double GapSpringTerm::AddForce1(double, double q, double v, const double*, double f) const {
+  const double d = Dot1(q);
+  if (dir_ * d - gap_ > 0.0) f = ApplyForce1(SpringForce(d, Dot1(v)), f);
+  return f;
+}
+
+void GapSpringTerm::Switches1(double, double q, double, const double*, double* s) const {
+  s[0] = dir_ * Dot1(q) - gap_;
 }
 
 // ---------------------------------------------------------------- hysteretic

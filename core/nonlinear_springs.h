@@ -79,6 +79,18 @@ class DeformationSpring : public ForceTerm {
   void ApplyForce(double force_N, Vector& f) const;
   // dfdq += -k_t g g^T, dfdv += -c_t g g^T (n x n).
   void ApplyTangent(double k_t, double c_t, Triplets& dfdq, Triplets& dfdv) const;
+  // the one-dof form (g.size == 1, every index 0): Dot and ApplyForce on scalars, the same
+  // operations in the same order.
+  bool OneDof() const { return g_.size == 1; }
+  double Dot1(double x) const {
+    double d = 0.0;
+    for (double w : g_.weight) d += w * x;
+    return d;
+  }
+  double ApplyForce1(double force_N, double f) const {
+    for (double w : g_.weight) f -= w * force_N;
+    return f;
+  }
 
   std::string name_;
   DeformationMap g_;
@@ -97,6 +109,9 @@ class BilinearSpringTerm final : public DeformationSpring {
                    Triplets& dfdv) const override;
   int NumSwitches() const override { return 1; }
   void Switches(double t, const Vector& q, const Vector& v, double* s) const override;
+  bool HasScalarForm() const override { return OneDof(); }
+  double AddForce1(double t, double q, double v, const double* history, double f) const override;
+  void Switches1(double t, double q, double v, const double* history, double* s) const override;
 
  private:
   double k1_, fy_, k2_, dy_;
@@ -115,6 +130,9 @@ class GapSpringTerm final : public DeformationSpring {
                    Triplets& dfdv) const override;
   int NumSwitches() const override { return 1; }
   void Switches(double t, const Vector& q, const Vector& v, double* s) const override;
+  bool HasScalarForm() const override { return OneDof(); }
+  double AddForce1(double t, double q, double v, const double* history, double f) const override;
+  void Switches1(double t, double q, double v, const double* history, double* s) const override;
 
  private:
   double k1_, gap_;

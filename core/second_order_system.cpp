@@ -67,12 +67,12 @@ void SecondOrderSystem::Check() const {
 
 void SecondOrderSystem::AddForceTerm(std::shared_ptr<const ForceTerm> term) {
   RQ_VERIFY(term != nullptr, "null force term");
-  if (term->NumSwitches() > 0) {
-    switching_.push_back({term.get(), n_switches_});
-    n_switches_ += term->NumSwitches();
-  }
   const int nh = term->HistorySize();
   RQ_VERIFY(nh >= 0, "force term '" << term->Name() << "' has " << nh << " history variables");
+  if (term->NumSwitches() > 0) {
+    switching_.push_back({term.get(), n_switches_, n_history_, nh});
+    n_switches_ += term->NumSwitches();
+  }
   entries_.push_back({term.get(), n_history_, nh});
   if (nh > 0) {
     initial_history_.conservativeResize(n_history_ + nh);
@@ -168,16 +168,53 @@ void SecondOrderSystem::Switches(double t, const Vector& q, const Vector& v,
     return;
   }
   CheckHistory(history);
-  int k = 0;  // switching_ and entries_ are both in the order of terms_
-  for (const Entry& e : entries_) {
-    if (e.term->NumSwitches() == 0) continue;
-    const Switching& sw = switching_[k++];
-    RQ_VERIFY(sw.term == e.term, "switching list out of order");
-    if (e.history_size > 0)
-      e.term->SwitchesWithHistory(t, q, v, HistoryOf(e, history), s.data() + sw.offset);
+  for (const Switching& sw : switching_) {
+    if (sw.history_size > 0)
+      sw.term->SwitchesWithHistory(t, q, v, history.data() + sw.history_offset,
+                                   s.data() + sw.offset);
     else
-      e.term->Switches(t, q, v, s.data() + sw.offset);
+      sw.term->Switches(t, q, v, s.data() + sw.offset);
   }
+}
+
+bool SecondOrderSystem::HasScalarForm() const {
+  if (n_ != 1) return false;
+  for (const auto& term : terms_)
+    if (!term->HasScalarForm()) return false;
+  return true;
+}
+
+namespace {
+// (q, v) of one dof as the one-entry vectors the Vector calls take
+struct OneDofState {
+  Vector q = Vector(1), v = Vector(1);
+  OneDofState(double q0, double v0) {
+    q[0] = q0;
+    v[0] = v0;
+  }
+};
+}  // namespace
+
+// the one-dof form through the Vector calls, with the system's dispatch (AddForces,
+// Switches): WithHistory where the term has history
+double ForceTerm::AddForce1(double t, double q, double v, const double* history,
+                            double f) const {
+  const OneDofState x(q, v);
+  Vector f1 = Vector::Constant(1, f);
+  if (history != nullptr)
+    AddForceWithHistory(t, x.q, x.v, history, f1);
+  else
+    AddForce(t, x.q, x.v, f1);
+  return f1[0];
+}
+
+void ForceTerm::Switches1(double t, double q, double v, const double* history,
+                          double* s) const {
+  const OneDofState x(q, v);
+  if (history != nullptr)
+    SwitchesWithHistory(t, x.q, x.v, history, s);
+  else
+    Switches(t, x.q, x.v, s);
 }
 
 Vector SecondOrderSystem::Acceleration(double t, const Vector& q, const Vector& v) const {

@@ -81,6 +81,17 @@ class ForceTerm {
   // values committed at its start and is updated in place to its end.
   virtual void CommitHistory(double /*t*/, const Vector& /*q*/, const Vector& /*v*/,
                              double* /*history*/) const {}
+
+  // the one-dof form, for systems of one dof (q, v, f scalars) evaluated per step by the
+  // exact integrator: AddForce1 returns f plus this term's contribution at (t, q, v) with
+  // the committed history (nullptr when the term has none); Switches1 writes
+  // s[0 .. NumSwitches()). an override does the same operations as AddForce(WithHistory)
+  // and Switches(WithHistory) on one-entry vectors, so that both forms give the same bits.
+  // the defaults go through those calls on one-entry vectors (they allocate).
+  // HasScalarForm() is true when a term overrides both, so that the form allocates nothing.
+  virtual bool HasScalarForm() const { return false; }
+  virtual double AddForce1(double t, double q, double v, const double* history, double f) const;
+  virtual void Switches1(double t, double q, double v, const double* history, double* s) const;
 };
 
 class SecondOrderSystem {
@@ -125,6 +136,24 @@ class SecondOrderSystem {
   void AddJacobianTriplets(double t, const Vector& q, const Vector& v, const Vector& history,
                            Triplets& dfdq, Triplets& dfdv) const;
 
+  // the one-dof form (ForceTerm::AddForce1): for a system of one dof, f at (t, q, v) with
+  // the committed history (HistorySize() values; nullptr when 0): the bits of Force on
+  // one-entry vectors. no size checks: the caller holds a one-dof system.
+  double Force1(double t, double q, double v, const double* history) const {
+    double f = 0.0;
+    for (const Entry& e : entries_)
+      f = e.term->AddForce1(t, q, v, e.history_size > 0 ? history + e.history_offset : nullptr, f);
+    return f;
+  }
+  // s (NumSwitches()) at (t, q, v) for a system of one dof (the bits of Switches).
+  void Switches1(double t, double q, double v, const double* history, double* s) const {
+    for (const Switching& sw : switching_)
+      sw.term->Switches1(t, q, v, sw.history_size > 0 ? history + sw.history_offset : nullptr,
+                         s + sw.offset);
+  }
+  // one dof, and every term has the one-dof form (Force1 and Switches1 allocate nothing).
+  bool HasScalarForm() const;
+
   int NumSwitches() const { return n_switches_; }
   // s (NumSwitches()) = all switching functions at (t, q, v).
   void Switches(double t, const Vector& q, const Vector& v, Vector& s) const;
@@ -156,6 +185,8 @@ class SecondOrderSystem {
   struct Switching {
     const ForceTerm* term;  // owned by terms_
     int offset;             // its first switching function in the system's list
+    int history_offset;     // as in Entry
+    int history_size;
   };
   std::vector<Switching> switching_;
   int n_switches_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 
@@ -154,6 +155,8 @@ void ExactModal::Initialize(const SecondOrderSystem& sys, State& state) {
   cur_ = 0;
   f_buf_ = Vector::Zero(n_);
   events_ = opt_.locate_events && sys.NumSwitches() > 0;
+  scalar_ = sys.HasScalarForm();
+  s_end_ = Vector::Zero(sys.NumSwitches());
   whole_fast_ = opt_.max_subdivisions > 0 || opt_.aitken_after == 0;
   q_trial_ = Vector::Zero(n_);
   v_trial_ = Vector::Zero(n_);
@@ -182,15 +185,17 @@ void ExactModal::EnsureStartForce(int64_t step) {
   if (!p0_pending_) return;
   double* p0 = P(0);
   EvalNodeForce(p0_time_, 0, p0);
-  for (int i = 0; i < n_; ++i) {
-    if (std::isfinite(p0[i])) continue;
-    std::ostringstream os;
-    os.precision(10);
-    os << "exact integrator: the force p_" << i << " = " << p0[i] << " N at t = " << p0_time_
-       << " s is not finite";
-    throw StepFailure(os.str(), p0_time_, step);
-  }
+  for (int i = 0; i < n_; ++i)
+    if (!std::isfinite(p0[i])) ThrowStartForce(i, p0[i], p0_time_, step);
   p0_pending_ = false;
+}
+
+void ExactModal::ThrowStartForce(int i, double p, double t, int64_t step) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "exact integrator: the force p_" << i << " = " << p << " N at t = " << t
+     << " s is not finite";
+  throw StepFailure(os.str(), t, step);
 }
 
 void ExactModal::SetAcceleration(State& state) const {
@@ -251,9 +256,8 @@ inline void ExactModal::Increment(const NodeWeights& w, double q0, double v0,
 }
 
 template <int N>
-int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state, bool predict,
-                           int budget) {
-  if (predict && has_prev_) {
+inline void ExactModal::GuessN(bool extrapolate) {
+  if (extrapolate) {
     const double* pp[N];
     for (int l = 0; l < N; ++l) pp[l] = Pprev(l);
     for (int j = 1; j < N; ++j) {
@@ -267,83 +271,75 @@ int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state,
   } else {
     for (int j = 1; j < N; ++j) CopyForces(P(0), P(j));
   }
-  const double* q0 = state.q.data();
-  const double* v0 = state.v.data();
-  double omega = 1.0;          // Aitken's factor
-  bool have_r_prev = false;
-  for (int it = 1; it <= budget; ++it) {
-    double* p[N];
-    for (int l = 0; l < N; ++l) p[l] = P(l);
-    // nodal states from the current nodal forces (all of them before any is updated)
-    for (int j = 1; j < N; ++j) {
-      const NodeWeights* w = &plan.weights[static_cast<size_t>(j - 1) * n_];
-      double* zq = zn_[j].data();
-      double* zv = vn_[j].data();
-      for (int i = 0; i < n_; ++i) {
-        double dz, dv;
-        Increment<N>(w[i], q0[i], v0[i], p, i, dz, dv);
-        zq[i] = q0[i] + dz;
-        zv[i] = v0[i] + dv;
-      }
-      EvalNodeForce(t_begin + theta_[j] * plan.length, j, p_new_.data() + static_cast<size_t>(j) * n_);
+}
+
+template <int N>
+inline void ExactModal::NodalPassN(const Plan& plan, double t_begin, const double* q0,
+                                   const double* v0, const double* const* p, int64_t& evals) {
+  // nodal states from the current nodal forces (all of them before any is updated)
+  for (int j = 1; j < N; ++j) {
+    const NodeWeights* w = &plan.weights[static_cast<size_t>(j - 1) * n_];
+    double* zq = zn_[j].data();
+    double* zv = vn_[j].data();
+    for (int i = 0; i < n_; ++i) {
+      double dz, dv;
+      Increment<N>(w[i], q0[i], v0[i], p, i, dz, dv);
+      zq[i] = q0[i] + dz;
+      zv[i] = v0[i] + dv;
     }
+    NodeForce(t_begin + theta_[j] * plan.length, j, p_new_.data() + static_cast<size_t>(j) * n_);
+    ++evals;
+  }
+}
+
+template <int N>
+inline ExactModal::FixedPoint ExactModal::PlainIterationsN(const Plan& plan, double t_begin,
+                                                          const double* q0, const double* v0,
+                                                          int first, int last, int64_t& evals) {
+  FixedPoint fp;
+  double* p[N];
+  for (int l = 0; l < N; ++l) p[l] = P(l);
+  for (int it = first; it <= last; ++it) {
+    NodalPassN<N>(plan, t_begin, q0, v0, p, evals);
     double r = 0, scale = 0;
     // 0 while every new nodal force is finite, NaN otherwise (std::max drops a NaN)
     double not_finite = 0;
     for (int i = 0; i < n_; ++i) scale = std::max(scale, std::fabs(p[0][i]));
-    // relaxation is the last resort, at the finest level: above it a step that does not
-    // converge is halved (the plain iteration converges when the piece resolves the
-    // contact's own period, omega_c L < ~2.4; Aitken would converge on pieces that do not)
-    const bool relax =
-        opt_.aitken_after > 0 && it >= opt_.aitken_after && level_ >= opt_.max_subdivisions;
-    if (!relax) {
-      for (int j = 1; j < N; ++j) {
-        const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
-        double* po = p[j];
-        for (int i = 0; i < n_; ++i) {
-          r = std::max(r, std::fabs(pn[i] - po[i]));
-          scale = std::max(scale, std::fabs(pn[i]));
-          not_finite += pn[i] - pn[i];
-          po[i] = pn[i];
-        }
+    for (int j = 1; j < N; ++j) {
+      const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
+      double* po = p[j];
+      for (int i = 0; i < n_; ++i) {
+        r = std::max(r, std::fabs(pn[i] - po[i]));
+        scale = std::max(scale, std::fabs(pn[i]));
+        not_finite += pn[i] - pn[i];
+        po[i] = pn[i];
       }
-    } else {
-      // Aitken: r_k = G(P_k) - P_k; w from r_k and r_{k-1}; P <- P + w r_k
-      double num = 0, den = 0;
-      for (int j = 1; j < N; ++j) {
-        const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
-        const double* po = p[j];
-        const double* rp = r_prev_.data() + static_cast<size_t>(j) * n_;
-        for (int i = 0; i < n_; ++i) {
-          const double rk = pn[i] - po[i];
-          r = std::max(r, std::fabs(rk));
-          scale = std::max(scale, std::fabs(pn[i]));
-          not_finite += pn[i] - pn[i];
-          const double d = rk - rp[i];
-          num += rp[i] * d;
-          den += d * d;
-        }
-      }
-      if (have_r_prev && den > 0.0) omega = std::clamp(-omega * num / den, 0.02, 2.0);
-      const bool converged = r <= opt_.force_atol + opt_.force_rtol * scale;
-      for (int j = 1; j < N; ++j) {
-        const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
-        double* po = p[j];
-        double* rp = r_prev_.data() + static_cast<size_t>(j) * n_;
-        for (int i = 0; i < n_; ++i) {
-          const double rk = pn[i] - po[i];
-          rp[i] = rk;
-          po[i] = converged ? pn[i] : po[i] + omega * rk;
-        }
-      }
-      have_r_prev = true;
     }
-    if (not_finite != 0) r = std::numeric_limits<double>::infinity();  // a force is not finite
+    fp.it = it;
+    fp.scale = scale;
+    fp.not_finite = not_finite != 0;
+    fp.r = fp.not_finite ? std::numeric_limits<double>::infinity() : r;
+    if (fp.not_finite) return fp;
+    fp.converged = r <= opt_.force_atol + opt_.force_rtol * scale;
+    if (fp.converged || !std::isfinite(r)) return fp;
+  }
+  return fp;
+}
+
+template <int N>
+int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state, bool predict,
+                           int budget) {
+  GuessN<N>(predict && has_prev_);
+  const double* q0 = state.q.data();
+  const double* v0 = state.v.data();
+  // after each iteration: true when converged; a StepFailure at the budget or when a
+  // force is not finite (r infinite)
+  auto done = [&](int it, double r, double scale) {
     if (r <= opt_.force_atol + opt_.force_rtol * scale) {
       stats_.iterations += it;
       stats_.max_iterations_in_step = std::max(stats_.max_iterations_in_step, it);
       stats_.max_residual = std::max(stats_.max_residual, r);
-      return it;
+      return true;
     }
     if (it == budget || !std::isfinite(r)) {
       stats_.iterations += it;
@@ -355,6 +351,57 @@ int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state,
          << " iterations, tolerance " << opt_.force_atol + opt_.force_rtol * scale << " N";
       throw StepFailure(os.str(), t_begin, state.n);
     }
+    return false;
+  };
+  // relaxation is the last resort, at the finest level: above it a step that does not
+  // converge is halved (the plain iteration converges when the piece resolves the
+  // contact's own period, omega_c L < ~2.4; Aitken would converge on pieces that do not).
+  // the plain fixed point up to iteration aitken_after - 1, relaxed from aitken_after on
+  const bool can_relax = opt_.aitken_after > 0 && level_ >= opt_.max_subdivisions;
+  const int plain_last = can_relax ? std::min(budget, opt_.aitken_after - 1) : budget;
+  const FixedPoint fp =
+      PlainIterationsN<N>(plan, t_begin, q0, v0, 1, plain_last, stats_.force_evals);
+  if (fp.it > 0 && done(fp.it, fp.r, fp.scale)) return fp.it;
+  double omega = 1.0;          // Aitken's factor
+  bool have_r_prev = false;
+  double* p[N];
+  for (int l = 0; l < N; ++l) p[l] = P(l);
+  for (int it = plain_last + 1; it <= budget; ++it) {
+    NodalPassN<N>(plan, t_begin, q0, v0, p, stats_.force_evals);
+    double r = 0, scale = 0;
+    double not_finite = 0;  // as in PlainIterationsN
+    for (int i = 0; i < n_; ++i) scale = std::max(scale, std::fabs(p[0][i]));
+    // Aitken: r_k = G(P_k) - P_k; w from r_k and r_{k-1}; P <- P + w r_k
+    double num = 0, den = 0;
+    for (int j = 1; j < N; ++j) {
+      const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
+      const double* po = p[j];
+      const double* rp = r_prev_.data() + static_cast<size_t>(j) * n_;
+      for (int i = 0; i < n_; ++i) {
+        const double rk = pn[i] - po[i];
+        r = std::max(r, std::fabs(rk));
+        scale = std::max(scale, std::fabs(pn[i]));
+        not_finite += pn[i] - pn[i];
+        const double d = rk - rp[i];
+        num += rp[i] * d;
+        den += d * d;
+      }
+    }
+    if (have_r_prev && den > 0.0) omega = std::clamp(-omega * num / den, 0.02, 2.0);
+    const bool converged = r <= opt_.force_atol + opt_.force_rtol * scale;
+    for (int j = 1; j < N; ++j) {
+      const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
+      double* po = p[j];
+      double* rp = r_prev_.data() + static_cast<size_t>(j) * n_;
+      for (int i = 0; i < n_; ++i) {
+        const double rk = pn[i] - po[i];
+        rp[i] = rk;
+        po[i] = converged ? pn[i] : po[i] + omega * rk;
+      }
+    }
+    have_r_prev = true;
+    if (not_finite != 0) r = std::numeric_limits<double>::infinity();  // a force is not finite
+    if (done(it, r, scale)) return it;
   }
   return 0;  // unreachable
 }
@@ -412,19 +459,32 @@ void ExactModal::RestoreGridStart(State& state) {
   state.history = save_hist_;
 }
 
-void ExactModal::Step(State& state) {
-  // a step that fails leaves the state at its grid start (pieces may have been committed)
-  saved_ = false;
-  // the halvings of the last step, less one: an impact that needed them keeps most of
-  // them, and the step grows back once the iteration converges again
-  level_ = std::max(0, level_ - 1);
-  if (level_ == 0 && whole_fast_ && TryWholeStep(state)) return;
-  try {
-    StepPieces(state);
-  } catch (...) {  // StepFailure, or a force term's own exception
-    if (saved_) RestoreGridStart(state);
-    last_.Invalidate();  // the next AdvanceTo starts afresh from the restored state
-    throw;
+void ExactModal::Step(State& state) { Steps(state, state.n + 1); }
+
+void ExactModal::Steps(State& state, int64_t n_target) {
+  while (state.n < n_target) {
+    // a step that fails leaves the state at its grid start (pieces may have been committed)
+    saved_ = false;
+    // the halvings of the last step, less one: an impact that needed them keeps most of
+    // them, and the step grows back once the iteration converges again
+    level_ = std::max(0, level_ - 1);
+    if (level_ == 0 && whole_fast_) {
+      // the common steps, taken whole, up to the first that needs StepPieces (a whole
+      // step leaves level_ at 0 and saved_ false, as Step would set them)
+      if (n_ == 1)
+        WholeSteps1(state, n_target);
+      else
+        while (state.n < n_target && TryWholeStep(state)) {
+        }
+      if (state.n == n_target) return;
+    }
+    try {
+      StepPieces(state);
+    } catch (...) {  // StepFailure, or a force term's own exception
+      if (saved_) RestoreGridStart(state);
+      last_.Invalidate();  // the next AdvanceTo starts afresh from the restored state
+      throw;
+    }
   }
 }
 
@@ -444,168 +504,17 @@ bool ExactModal::TryWholeStepN(State& state) {
   const Plan& plan = main_plan_;
   const double t_begin = state.time();
   EnsureStartForce(state.n);  // the force at the step's start, when the last commit left it pending
-  // TryWholeStepN for one mode: the same operations on scalars (no loops over n, no
-  // pointers into the banks inside the iteration), P written back to the bank at the end.
-  if (n_ == 1) {
-    const double q0 = state.q[0], v0 = state.v[0];
-    double* bank = bank_[cur_].data();        // P(l) = bank[l] for one mode
-    const double* prev = bank_[cur_ ^ 1].data();
-    double p[N];
-    p[0] = bank[0];
-    int it = 0;
-    double r = 0;
-    if constexpr (N > 1) {
-      if (has_prev_) {
-        for (int j = 1; j < N; ++j) {
-          double sum = 0;
-          for (int l = 0; l < N; ++l) sum += extrap_[j][l] * prev[l];
-          p[j] = sum;
-        }
-      } else {
-        for (int j = 1; j < N; ++j) p[j] = p[0];
-      }
-      const int budget = opt_.max_subdivisions > 0 ? std::min(opt_.subdivide_after, opt_.max_iterations)
-                                                   : opt_.max_iterations;
-      const double atol = opt_.force_atol, rtol = opt_.force_rtol;
-      const NodeWeights* w = plan.weights.data();  // node j at w[j - 1]
-      double pn[N];
-      for (it = 1;; ++it) {
-        for (int j = 1; j < N; ++j) {
-          const NodeWeights& wj = w[j - 1];
-          double dz = wj.ezz * q0 + wj.ezv * v0;
-          double dv = wj.evz * q0 + wj.evv * v0;
-          for (int l = 0; l < N; ++l) {
-            dz += wj.wz[l] * p[l];
-            dv += wj.wv[l] * p[l];
-          }
-          zn_[j][0] = q0 + dz;
-          vn_[j][0] = v0 + dv;
-          NodeForce(t_begin + theta_[j] * plan.length, j, &pn[j]);
-        }
-        r = 0;
-        double scale = std::max(0.0, std::fabs(p[0]));
-        double not_finite = 0;  // NaN when a new force is not finite (std::max drops a NaN)
-        for (int j = 1; j < N; ++j) {
-          r = std::max(r, std::fabs(pn[j] - p[j]));
-          scale = std::max(scale, std::fabs(pn[j]));
-          not_finite += pn[j] - pn[j];
-          p[j] = pn[j];
-        }
-        if (not_finite != 0) return false;  // StepPieces fails the step
-        if (r <= atol + rtol * scale) break;
-        if (it == budget || !std::isfinite(r)) return false;  // StepPieces halves it
-      }
-    }
-    // EndStateN<N>
-    const NodeWeights& we = plan.weights[static_cast<size_t>(std::max(m_, 1) - 1)];
-    double dz = we.ezz * q0 + we.ezv * v0;
-    double dv = we.evz * q0 + we.evv * v0;
-    for (int l = 0; l < N; ++l) {
-      dz += we.wz[l] * p[l];
-      dv += we.wv[l] * p[l];
-    }
-    const bool comp = opt_.compensated;
-    const double yq = comp ? dz + state.q_lo[0] : dz;
-    const double yv = comp ? dv + state.v_lo[0] : dv;
-    const double qt = q0 + yq, vt = v0 + yv;
-    q_trial_[0] = qt;
-    v_trial_[0] = vt;
-    if (events_) {
-      sys_->Switches(t_begin + plan.length, q_trial_, v_trial_, state.history, s_end_);
-      for (int i = 0; i < s_end_.size(); ++i)
-        if (sign_[i] != 0 && s_end_[i] * sign_[i] < 0) return false;  // an event
-    }
-    for (int l = 1; l < N; ++l) bank[l] = p[l];
-    if constexpr (N > 1) {
-      stats_.iterations += it;
-      stats_.max_iterations_in_step = std::max(stats_.max_iterations_in_step, it);
-      stats_.max_residual = std::max(stats_.max_residual, r);
-      stats_.force_evals += static_cast<int64_t>(it) * (N - 1);
-    }
-    // Commit
-    if (comp) {
-      state.q_lo[0] = yq - (qt - q0);
-      state.v_lo[0] = yv - (vt - v0);
-    }
-    state.q[0] = qt;
-    state.v[0] = vt;
-    const double t_end = t_begin + plan.length;
-    if (has_history_) sys_->CommitHistory(t_end, state.q, state.v, state.history);
-    cur_ ^= 1;
-    if (m_ == 0 || has_history_) {
-      zn_[0][0] = qt;
-      vn_[0][0] = vt;
-      p0_pending_ = true;  // evaluated by the next step, or by AdvanceTo at its end (as Commit)
-      p0_time_ = t_end;
-    } else {
-      bank_[cur_][0] = p[N - 1];  // p at theta = 1 starts the next step
-    }
-    if (events_ && has_history_) sys_->Switches(t_end, state.q, state.v, state.history, s_end_);
-    if (events_)
-      for (int i = 0; i < s_end_.size(); ++i)
-        if (s_end_[i] != 0) sign_[i] = (s_end_[i] > 0) - (s_end_[i] < 0);
-    ++state.n;
-    ++stats_.steps;
-    has_prev_ = true;
-    return true;
-  }
-  const double* q0 = state.q.data();
-  const double* v0 = state.v.data();
   int it = 0;
   double r = 0;
   int64_t evals = 0;
   if constexpr (N > 1) {
-    if (has_prev_) {
-      const double* pp[N];
-      for (int l = 0; l < N; ++l) pp[l] = Pprev(l);
-      for (int j = 1; j < N; ++j) {
-        double* pj = P(j);
-        for (int i = 0; i < n_; ++i) {
-          double sum = 0;
-          for (int l = 0; l < N; ++l) sum += extrap_[j][l] * pp[l][i];
-          pj[i] = sum;
-        }
-      }
-    } else {
-      for (int j = 1; j < N; ++j) CopyForces(P(0), P(j));
-    }
-    // the budget SolvePiece gives a step at level 0
-    const int budget = opt_.max_subdivisions > 0 ? std::min(opt_.subdivide_after, opt_.max_iterations)
-                                                 : opt_.max_iterations;
-    double* p[N];
-    for (int l = 0; l < N; ++l) p[l] = P(l);
-    for (it = 1;; ++it) {
-      for (int j = 1; j < N; ++j) {
-        const NodeWeights* w = &plan.weights[static_cast<size_t>(j - 1) * n_];
-        double* zq = zn_[j].data();
-        double* zv = vn_[j].data();
-        for (int i = 0; i < n_; ++i) {
-          double dz, dv;
-          Increment<N>(w[i], q0[i], v0[i], p, i, dz, dv);
-          zq[i] = q0[i] + dz;
-          zv[i] = v0[i] + dv;
-        }
-        NodeForce(t_begin + theta_[j] * plan.length, j, p_new_.data() + static_cast<size_t>(j) * n_);
-        ++evals;
-      }
-      r = 0;
-      double scale = 0;
-      double not_finite = 0;  // NaN when a new force is not finite (std::max drops a NaN)
-      for (int i = 0; i < n_; ++i) scale = std::max(scale, std::fabs(p[0][i]));
-      for (int j = 1; j < N; ++j) {
-        const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;
-        double* po = p[j];
-        for (int i = 0; i < n_; ++i) {
-          r = std::max(r, std::fabs(pn[i] - po[i]));
-          scale = std::max(scale, std::fabs(pn[i]));
-          not_finite += pn[i] - pn[i];
-          po[i] = pn[i];
-        }
-      }
-      if (not_finite != 0) return false;  // StepPieces fails the step
-      if (r <= opt_.force_atol + opt_.force_rtol * scale) break;
-      if (it == budget || !std::isfinite(r)) return false;  // StepPieces halves it
-    }
+    GuessN<N>(has_prev_);
+    const FixedPoint fp = PlainIterationsN<N>(plan, t_begin, state.q.data(), state.v.data(), 1,
+                                              WholeStepBudget(), evals);
+    // a force not finite: StepPieces fails the step; over the budget: it halves it
+    if (!fp.converged) return false;
+    it = fp.it;
+    r = fp.r;
   }
   EndStateN<N>(plan, state, q_trial_, v_trial_);
   if (events_) {
@@ -629,6 +538,185 @@ bool ExactModal::TryWholeStepN(State& state) {
   ++stats_.steps;
   has_prev_ = true;
   return true;
+}
+
+void ExactModal::WholeSteps1(State& state, int64_t n_target) {
+  switch (nodes_) {
+    case 1: return WholeSteps1N<1>(state, n_target);
+    case 2: return WholeSteps1N<2>(state, n_target);
+    case 3: return WholeSteps1N<3>(state, n_target);
+    default: return WholeSteps1N<4>(state, n_target);
+  }
+}
+
+template <int N>
+void ExactModal::WholeSteps1N(State& state, int64_t n_target) {
+  // TryWholeStepN for one mode, step after step: the same operations on scalars, with the
+  // state, the nodal forces and the statistics in locals (written back on every exit),
+  // the force and the switches through the one-dof form (ForceTerm::AddForce1) where
+  // every term has it, else through the Vector calls with the nodal state in zn_, vn_
+  const Plan& plan = main_plan_;
+  const NodeWeights* w = plan.weights.data();  // node j at w[j - 1]
+  const NodeWeights& we = w[std::max(m_, 1) - 1];
+  const double* theta = theta_.data();
+  const double length = plan.length, t0 = state.t0, h = state.h;
+  const int budget = WholeStepBudget();
+  const double atol = opt_.force_atol, rtol = opt_.force_rtol;
+  const bool comp = opt_.compensated, events = events_, history = has_history_;
+  const bool scalar = scalar_, p0_each_step = m_ == 0 || has_history_;
+  const int n_switches = events ? static_cast<int>(s_end_.size()) : 0;
+  double* s = s_end_.data();
+  int* sign = sign_.data();
+  const double* hist = state.history.data();
+  auto force = [&](double t, double z, double zv) {
+    if (scalar) return sys_->Force1(t, z, zv, hist);
+    double out;
+    zn_[1][0] = z;
+    vn_[1][0] = zv;
+    NodeForce(t, 1, &out);
+    return out;
+  };
+  auto switches = [&](double t, double z, double zv) {
+    if (scalar) return sys_->Switches1(t, z, zv, hist, s);
+    q_trial_[0] = z;
+    v_trial_[0] = zv;
+    sys_->Switches(t, q_trial_, v_trial_, state.history, s_end_);
+  };
+
+  double q = state.q[0], v = state.v[0], qlo = state.q_lo[0], vlo = state.v_lo[0];
+  int64_t n = state.n;
+  double p[N], prev[N];  // P(l) of this step and of the previous one
+  p[0] = bank_[cur_][0];
+  for (int l = 0; l < N; ++l) prev[l] = bank_[cur_ ^ 1][l];
+  bool pending = p0_pending_, has_prev = has_prev_;
+  double p0_time = p0_time_;
+  IntegratorStats st = stats_;
+  // the whole steps; the loop ends at n_target or before a step that needs StepPieces,
+  // which is then taken from its start (only P(0) may have changed: its evaluation)
+  std::exception_ptr failure;  // a force term's exception: the state of the last step taken
+  try {
+    while (n < n_target) {
+      const double t_begin = t0 + static_cast<double>(n) * h;  // state.time()
+      if (pending) {  // EnsureStartForce
+        p[0] = force(p0_time, q, v);
+        ++st.force_evals;
+        if (!std::isfinite(p[0])) ThrowStartForce(0, p[0], p0_time, n);
+        pending = false;
+      }
+      int it = 0;
+      double r = 0;
+      if constexpr (N > 1) {
+        if (has_prev) {
+          for (int j = 1; j < N; ++j) {
+            double sum = 0;
+            for (int l = 0; l < N; ++l) sum += extrap_[j][l] * prev[l];
+            p[j] = sum;
+          }
+        } else {
+          for (int j = 1; j < N; ++j) p[j] = p[0];
+        }
+        bool converged = false;
+        for (it = 1;; ++it) {
+          double pn[N];
+          for (int j = 1; j < N; ++j) {
+            const NodeWeights& wj = w[j - 1];
+            double dz = wj.ezz * q + wj.ezv * v;
+            double dv = wj.evz * q + wj.evv * v;
+            for (int l = 0; l < N; ++l) {
+              dz += wj.wz[l] * p[l];
+              dv += wj.wv[l] * p[l];
+            }
+            pn[j] = force(t_begin + theta[j] * length, q + dz, v + dv);
+          }
+          r = 0;
+          double scale = std::max(0.0, std::fabs(p[0]));
+          double not_finite = 0;  // NaN when a new force is not finite (std::max drops a NaN)
+          for (int j = 1; j < N; ++j) {
+            r = std::max(r, std::fabs(pn[j] - p[j]));
+            scale = std::max(scale, std::fabs(pn[j]));
+            not_finite += pn[j] - pn[j];
+            p[j] = pn[j];
+          }
+          if (not_finite != 0) break;  // StepPieces fails the step
+          converged = r <= atol + rtol * scale;
+          if (converged || it == budget || !std::isfinite(r)) break;  // else StepPieces halves it
+        }
+        if (!converged) break;
+      }
+      // EndStateN<N>
+      double dz = we.ezz * q + we.ezv * v;
+      double dv = we.evz * q + we.evv * v;
+      for (int l = 0; l < N; ++l) {
+        dz += we.wz[l] * p[l];
+        dv += we.wv[l] * p[l];
+      }
+      const double yq = comp ? dz + qlo : dz;
+      const double yv = comp ? dv + vlo : dv;
+      const double qt = q + yq, vt = v + yv;
+      const double t_end = t_begin + length;
+      // resign: a sign may change at the commit (a switch at 0, or not a number, or a
+      // history); one that keeps its strict sign does not (the loop below is skipped)
+      bool resign = history;
+      if (events) {
+        switches(t_end, qt, vt);
+        bool crossed = false;
+        for (int i = 0; i < n_switches; ++i) {
+          if (s[i] * sign[i] > 0) continue;
+          if (sign[i] != 0 && s[i] * sign[i] < 0) crossed = true;
+          resign = true;
+        }
+        if (crossed) break;  // an event: StepPieces locates it
+      }
+      if constexpr (N > 1) {
+        st.iterations += it;
+        st.max_iterations_in_step = std::max(st.max_iterations_in_step, it);
+        st.max_residual = std::max(st.max_residual, r);
+        st.force_evals += static_cast<int64_t>(it) * (N - 1);
+      }
+      // Commit
+      if (comp) {
+        qlo = yq - (qt - q);
+        vlo = yv - (vt - v);
+      }
+      q = qt;
+      v = vt;
+      if (history) {
+        state.q[0] = q;
+        state.v[0] = v;
+        sys_->CommitHistory(t_end, state.q, state.v, state.history);
+      }
+      for (int l = 0; l < N; ++l) prev[l] = p[l];
+      if (p0_each_step) {
+        pending = true;  // evaluated by the next step, or by AdvanceTo at its end (as Commit)
+        p0_time = t_end;
+      } else {
+        p[0] = p[N - 1];  // p at theta = 1 starts the next step
+      }
+      if (events && history) switches(t_end, q, v);
+      if (resign)
+        for (int i = 0; i < n_switches; ++i)
+          if (s[i] != 0) sign[i] = (s[i] > 0) - (s[i] < 0);
+      ++n;
+      ++st.steps;
+      has_prev = true;
+    }
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  state.q[0] = q;
+  state.v[0] = v;
+  state.q_lo[0] = qlo;
+  state.v_lo[0] = vlo;
+  state.n = n;
+  bank_[cur_][0] = p[0];
+  for (int l = 0; l < N; ++l) bank_[cur_ ^ 1][l] = prev[l];
+  p0_pending_ = pending;
+  p0_time_ = p0_time;
+  zn_[0][0] = q;  // where a pending P(0) is evaluated
+  vn_[0][0] = v;
+  has_prev_ = has_prev;
+  stats_ = st;
+  if (failure) std::rethrow_exception(failure);
 }
 
 void ExactModal::StepPieces(State& state) {
@@ -786,7 +874,7 @@ void ExactModal::AdvanceTo(State& state, int64_t n_target) {
   history_ = &state.history;
   if (has_history_ && state.history.size() != sys_->HistorySize()) Initialize(*sys_, state);
   try {
-    while (state.n < n_target) Step(state);
+    Steps(state, n_target);
     EnsureStartForce(state.n);  // p at the grid point, for its acceleration
   } catch (...) {
     // the state is the last grid point reached: start afresh there, so that its a is

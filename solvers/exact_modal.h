@@ -47,6 +47,7 @@
 // so the plastic path is resolved at the located events, not at the grid.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -117,6 +118,33 @@ class ExactModal final : public Integrator {
   template <int N>
   int SolveStepN(const Plan& plan, double t_begin, const State& state, bool predict,
                  int budget);
+  // the parts of the fixed point SolveStepN and TryWholeStepN share. GuessN: the first
+  // guess of P(1..N-1), the previous step's polynomial extrapolated or P(0).
+  template <int N>
+  void GuessN(bool extrapolate);
+  // the nodal states (zn_, vn_) from the nodal forces p (N pointers), the forces there
+  // into p_new_; `evals` counts the evaluations.
+  template <int N>
+  void NodalPassN(const Plan& plan, double t_begin, const double* q0, const double* v0,
+                  const double* const* p, int64_t& evals);
+  // how the plain iterations ended: at `it`, converged (r <= tolerance), or at a force
+  // not finite (r infinite), at `last` or at a non-finite r.
+  struct FixedPoint {
+    int it = 0;
+    double r = 0, scale = 0;
+    bool converged = false, not_finite = false;
+  };
+  // the plain fixed point (P <- G(P)) of P(1..N-1), iterations first..last.
+  template <int N>
+  FixedPoint PlainIterationsN(const Plan& plan, double t_begin, const double* q0,
+                              const double* v0, int first, int last, int64_t& evals);
+  // the iterations SolvePiece gives a step at level 0
+  int WholeStepBudget() const {
+    return opt_.max_subdivisions > 0 ? std::min(opt_.subdivide_after, opt_.max_iterations)
+                                     : opt_.max_iterations;
+  }
+  // Step up to grid step n_target.
+  void Steps(State& state, int64_t n_target);
   // SolveStep over `length` from t_begin, halving the piece when it fails (`length` may
   // shrink: on return it is the piece solved, with its plan in *plan).
   void SolvePiece(double t_begin, const State& state, bool full, double& length,
@@ -130,6 +158,11 @@ class ExactModal final : public Integrator {
   bool TryWholeStep(State& state);
   template <int N>
   bool TryWholeStepN(State& state);
+  // one mode: TryWholeStep repeated up to grid step n_target or the first step that needs
+  // StepPieces, with the state in locals (the same operations, the same bits).
+  void WholeSteps1(State& state, int64_t n_target);
+  template <int N>
+  void WholeSteps1N(State& state, int64_t n_target);
   void SaveGridStart(const State& state);
   void RestoreGridStart(State& state);
   template <int N>
@@ -172,6 +205,8 @@ class ExactModal final : public Integrator {
   std::vector<double> bank_[2], p_new_;
   int cur_ = 0;
   bool events_ = false;
+  // one dof whose terms all have the one-dof form (SecondOrderSystem::HasScalarForm)
+  bool scalar_ = false;
   // TryWholeStep applies: at level 0 the iteration is never relaxed (max_subdivisions > 0
   // or no Aitken), so the plain fixed point of SolveStepN is the whole story
   bool whole_fast_ = false;
@@ -195,6 +230,7 @@ class ExactModal final : public Integrator {
   double p0_time_ = 0.0;
   // throws StepFailure (grid step `step`) when p there is not finite
   void EnsureStartForce(int64_t step);
+  [[noreturn]] static void ThrowStartForce(int i, double p, double t, int64_t step);
   // the history committed at the start of the (sub)step under way: the state's
   const Vector* history_ = nullptr;
   bool has_history_ = false;

@@ -419,6 +419,77 @@ TEST(ExactModal, LocatingTheContactOnsetRemovesTheKinkError) {
 }
 
 
+// ---- the one-dof form (ForceTerm::AddForce1) and its fallback ----
+
+// a term that forwards the Vector calls to another and has no one-dof form of its own:
+// the system then has none (HasScalarForm false), and the integrator takes the force and
+// the switches through the Vector calls
+class WithoutScalarForm final : public ForceTerm {
+ public:
+  explicit WithoutScalarForm(std::shared_ptr<const ForceTerm> term) : term_(std::move(term)) {}
+  std::string Name() const override { return term_->Name(); }
+  void AddForce(double t, const Vector& q, const Vector& v, Vector& f) const override {
+    term_->AddForce(t, q, v, f);
+  }
+  int NumSwitches() const override { return term_->NumSwitches(); }
+  void Switches(double t, const Vector& q, const Vector& v, double* s) const override {
+    term_->Switches(t, q, v, s);
+  }
+
+ private:
+  std::shared_ptr<const ForceTerm> term_;
+};
+
+SecondOrderSystem SdofWithoutScalarForm(const SdofProblem& p) {
+  const SecondOrderSystem with = BuildSdofSystem(p);
+  Vector omega(1), zeta(1);
+  omega << p.omega_rad_s;
+  zeta << p.damping_ratio;
+  SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(omega, zeta);
+  for (const auto& term : with.force_terms())
+    sys.AddForceTerm(std::make_shared<WithoutScalarForm>(term));
+  return sys;
+}
+
+// the seed's §6.1 problem with contact through terms without the one-dof form: on the
+// piecewise closed form (as LocatingTheContactOnsetRemovesTheKinkError), and the same bits,
+// force evaluations and events as through ConstantForce and GapSpring's own one-dof form,
+// for every degree
+TEST(ExactModal, OneDofTermsWithoutTheScalarFormGiveTheSameBitsAndTheClosedForm) {
+  const SdofProblem p = SeedSdofProblem(true);
+  const SdofReference ref(p, 1.0);
+  const SecondOrderSystem with = BuildSdofSystem(p);
+  const SecondOrderSystem without = SdofWithoutScalarForm(p);
+  ASSERT_TRUE(with.HasScalarForm());
+  ASSERT_FALSE(without.HasScalarForm());
+  for (int degree = 0; degree <= 3; ++degree) {
+    ExactModalOptions opt;
+    opt.degree = degree;
+    ExactModal a(opt), b(opt);
+    State sa = MakeState(1, 0.0, 1e-3), sb = MakeState(1, 0.0, 1e-3);
+    a.Initialize(with, sa);
+    b.Initialize(without, sb);
+    double err = 0;
+    for (int n = 10; n <= 1000; n += 10) {
+      a.AdvanceTo(sa, n);
+      b.AdvanceTo(sb, n);
+      ASSERT_EQ(sa.q[0], sb.q[0]) << "degree " << degree << " step " << n;
+      ASSERT_EQ(sa.v[0], sb.v[0]) << "degree " << degree << " step " << n;
+      err = std::max(err, std::fabs(sb.q[0] - ref.x(sb.time())));
+    }
+    EXPECT_EQ(a.stats().force_evals, b.stats().force_evals) << "degree " << degree;
+    EXPECT_EQ(a.stats().events, b.stats().events) << "degree " << degree;
+    std::printf("degree %d: error %.3e, %lld events\n", degree, err,
+                static_cast<long long>(b.stats().events));
+    if (degree == 0) continue;  // explicit, order 1: 6e-2 m off at omega_c h = 0.07
+    EXPECT_EQ(b.stats().events, static_cast<long long>(ref.switch_times().size()));
+    // order m + 1 at omega_c h = 0.07 in contact: 3.4e-5 (m = 1), 2.7e-9, 6e-14
+    const double tol[] = {0, 1e-4, 1e-8, 1e-9};
+    EXPECT_LE(err, tol[degree]) << "degree " << degree;
+  }
+}
+
+
 // ---- stiff contact: Aitken relaxation and step halving ----
 
 // a unit mass held by a stiff spring K the whole time (gap G far below x), m = 1 (nodes
