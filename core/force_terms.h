@@ -21,8 +21,9 @@ class ConstantForce final : public ForceTerm {
   }
   bool HasJacobian() const override { return true; }
   bool HasScalarForm() const override { return load_.size() == 1; }
-  double AddForce1(double, double, double, const double*, double f) const override {
-    return f + load_[0];
+  bool IsConstant() const override { return true; }
+  double AddForce1(double t, double q, double v, const double* h, double f) const override {
+    return load_.size() == 1 ? f + load_[0] : ForceTerm::AddForce1(t, q, v, h, f);
   }
   void Switches1(double, double, double, const double*, double*) const override {}
 

@@ -73,6 +73,11 @@ void SecondOrderSystem::AddForceTerm(std::shared_ptr<const ForceTerm> term) {
     switching_.push_back({term.get(), n_switches_, n_history_, nh});
     n_switches_ += term->NumSwitches();
   }
+  if (n_ == 1 && nh == 0 && term->IsConstant() &&
+      n_leading_constant_ == static_cast<int>(entries_.size())) {
+    leading_constant_ = term->AddForce1(0.0, 0.0, 0.0, nullptr, leading_constant_);
+    ++n_leading_constant_;
+  }
   entries_.push_back({term.get(), n_history_, nh});
   if (nh > 0) {
     initial_history_.conservativeResize(n_history_ + nh);

@@ -90,6 +90,10 @@ class ForceTerm {
   // the defaults go through those calls on one-entry vectors (they allocate).
   // HasScalarForm() is true when a term overrides both, so that the form allocates nothing.
   virtual bool HasScalarForm() const { return false; }
+  // true when the contribution depends on none of t, q, v and the history (a constant
+  // load): a one-dof system adds the terms of this kind that come first once, when they
+  // are added (Force1 then starts from their sum, the same operations in the same order).
+  virtual bool IsConstant() const { return false; }
   virtual double AddForce1(double t, double q, double v, const double* history, double f) const;
   virtual void Switches1(double t, double q, double v, const double* history, double* s) const;
 };
@@ -140,9 +144,10 @@ class SecondOrderSystem {
   // the committed history (HistorySize() values; nullptr when 0): the bits of Force on
   // one-entry vectors. no size checks: the caller holds a one-dof system.
   double Force1(double t, double q, double v, const double* history) const {
-    double f = 0.0;
-    for (const Entry& e : entries_)
-      f = e.term->AddForce1(t, q, v, e.history_size > 0 ? history + e.history_offset : nullptr, f);
+    double f = leading_constant_;  // 0 + the leading constant terms (IsConstant)
+    for (auto e = entries_.begin() + n_leading_constant_; e != entries_.end(); ++e)
+      f = e->term->AddForce1(t, q, v, e->history_size > 0 ? history + e->history_offset : nullptr,
+                             f);
     return f;
   }
   // s (NumSwitches()) at (t, q, v) for a system of one dof (the bits of Switches).
@@ -198,6 +203,10 @@ class SecondOrderSystem {
   std::vector<Entry> entries_;  // every term, in the order of terms_
   int n_history_ = 0;
   Vector initial_history_;  // (n_history_)
+  // one dof: the first n_leading_constant_ terms are constant (ForceTerm::IsConstant), and
+  // leading_constant_ is Force1's sum of them, from 0
+  int n_leading_constant_ = 0;
+  double leading_constant_ = 0.0;
   // history pointer of entry e (nullptr when it has none).
   const double* HistoryOf(const Entry& e, const Vector& history) const {
     return e.history_size > 0 ? history.data() + e.history_offset : nullptr;

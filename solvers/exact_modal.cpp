@@ -541,15 +541,20 @@ bool ExactModal::TryWholeStepN(State& state) {
 }
 
 void ExactModal::WholeSteps1(State& state, int64_t n_target) {
-  switch (nodes_) {
-    case 1: return WholeSteps1N<1>(state, n_target);
-    case 2: return WholeSteps1N<2>(state, n_target);
-    case 3: return WholeSteps1N<3>(state, n_target);
-    default: return WholeSteps1N<4>(state, n_target);
+  // the node count and the form as constants (the form's test out of the hot loop)
+  switch (nodes_ * 2 + scalar_) {
+    case 2: return WholeSteps1N<1, false>(state, n_target);
+    case 3: return WholeSteps1N<1, true>(state, n_target);
+    case 4: return WholeSteps1N<2, false>(state, n_target);
+    case 5: return WholeSteps1N<2, true>(state, n_target);
+    case 6: return WholeSteps1N<3, false>(state, n_target);
+    case 7: return WholeSteps1N<3, true>(state, n_target);
+    case 8: return WholeSteps1N<4, false>(state, n_target);
+    default: return WholeSteps1N<4, true>(state, n_target);
   }
 }
 
-template <int N>
+template <int N, bool kScalar>
 void ExactModal::WholeSteps1N(State& state, int64_t n_target) {
   // TryWholeStepN for one mode, step after step: the same operations on scalars, with the
   // state, the nodal forces and the statistics in locals (written back on every exit),
@@ -563,24 +568,30 @@ void ExactModal::WholeSteps1N(State& state, int64_t n_target) {
   const int budget = WholeStepBudget();
   const double atol = opt_.force_atol, rtol = opt_.force_rtol;
   const bool comp = opt_.compensated, events = events_, history = has_history_;
-  const bool scalar = scalar_, p0_each_step = m_ == 0 || has_history_;
+  const bool p0_each_step = m_ == 0 || has_history_;
   const int n_switches = events ? static_cast<int>(s_end_.size()) : 0;
   double* s = s_end_.data();
   int* sign = sign_.data();
   const double* hist = state.history.data();
   auto force = [&](double t, double z, double zv) {
-    if (scalar) return sys_->Force1(t, z, zv, hist);
     double out;
-    zn_[1][0] = z;
-    vn_[1][0] = zv;
-    NodeForce(t, 1, &out);
+    if constexpr (kScalar) {
+      out = sys_->Force1(t, z, zv, hist);
+    } else {
+      zn_[1][0] = z;
+      vn_[1][0] = zv;
+      NodeForce(t, 1, &out);
+    }
     return out;
   };
   auto switches = [&](double t, double z, double zv) {
-    if (scalar) return sys_->Switches1(t, z, zv, hist, s);
-    q_trial_[0] = z;
-    v_trial_[0] = zv;
-    sys_->Switches(t, q_trial_, v_trial_, state.history, s_end_);
+    if constexpr (kScalar) {
+      sys_->Switches1(t, z, zv, hist, s);
+    } else {
+      q_trial_[0] = z;
+      v_trial_[0] = zv;
+      sys_->Switches(t, q_trial_, v_trial_, state.history, s_end_);
+    }
   };
 
   double q = state.q[0], v = state.v[0], qlo = state.q_lo[0], vlo = state.v_lo[0];

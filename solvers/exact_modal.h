@@ -161,7 +161,7 @@ class ExactModal final : public Integrator {
   // one mode: TryWholeStep repeated up to grid step n_target or the first step that needs
   // StepPieces, with the state in locals (the same operations, the same bits).
   void WholeSteps1(State& state, int64_t n_target);
-  template <int N>
+  template <int N, bool kScalar>  // kScalar: scalar_
   void WholeSteps1N(State& state, int64_t n_target);
   void SaveGridStart(const State& state);
   void RestoreGridStart(State& state);

@@ -81,8 +81,11 @@ TEST(SecondOrderSystem, OneDofFormGivesTheBitsOfTheVectorCalls) {
   Vector omega(1), zeta(1);
   omega << 2.0;
   zeta << 0.05;
+  // with the dashpot first, the constant load is not a leading constant term (Force1 adds
+  // it at its place instead of starting from it)
   auto make = [&](bool dashpot) {
     SecondOrderSystem sys = SecondOrderSystem::ModalDiagonal(omega, zeta);
+    if (dashpot) sys.AddForceTerm(std::make_shared<LinearDashpot>());
     sys.AddForceTerm(std::make_shared<ConstantForce>(Vector::Constant(1, 9.8)));
     sys.AddForceTerm(std::make_shared<GapSpring>(0, 5e3, 0.03));
     DeformationMap g;
@@ -94,7 +97,6 @@ TEST(SecondOrderSystem, OneDofFormGivesTheBitsOfTheVectorCalls) {
         "bilinear", g, SpringParameters{1e3, 20.0, 1e2, 0.5}));
     sys.AddForceTerm(std::make_shared<SupportExcitation>(
         Vector::Constant(1, -1.0), [](double t) { return std::sin(3.0 * t); }));
-    if (dashpot) sys.AddForceTerm(std::make_shared<LinearDashpot>());
     return sys;
   };
   const SecondOrderSystem scalar = make(false), mixed = make(true);
@@ -116,9 +118,9 @@ TEST(SecondOrderSystem, OneDofFormGivesTheBitsOfTheVectorCalls) {
         sys->Switches1(t, x, xd, nullptr, s1);
         for (int i = 0; i < sys->NumSwitches(); ++i) EXPECT_EQ(s1[i], s[i]) << x << " " << i;
       }
-      // the sum by hand, in the order of the terms (an independent account of what the
-      // terms add): g, -K (x - G) beyond G, the stop and the bilinear spring on d = 0.75 x,
-      // the ground acceleration, the dashpot
+      // the sum by hand (an independent account of what the terms add): g, -K (x - G)
+      // beyond G, the stop and the bilinear spring on d = 0.75 x, the ground acceleration,
+      // the dashpot
       const double d = 0.75 * x, pen = -d - 0.01;
       double sum = 9.8;
       if (x - 0.03 > 0) sum -= 5e3 * (x - 0.03);
