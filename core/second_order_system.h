@@ -143,18 +143,31 @@ class SecondOrderSystem {
   // the one-dof form (ForceTerm::AddForce1): for a system of one dof, f at (t, q, v) with
   // the committed history (HistorySize() values; nullptr when 0): the bits of Force on
   // one-entry vectors. no size checks: the caller holds a one-dof system.
+  // (the first term is called before the loop: with one term, such as a contact after
+  // gravity, its arguments then come straight from the caller, not from the loop's spills)
   double Force1(double t, double q, double v, const double* history) const {
     double f = leading_constant_;  // 0 + the leading constant terms (IsConstant)
-    for (auto e = entries_.begin() + n_leading_constant_; e != entries_.end(); ++e)
+    auto e = entries_.begin() + n_leading_constant_;
+    const auto end = entries_.end();
+    if (e == end) return f;
+    f = e->term->AddForce1(t, q, v, e->history_size > 0 ? history + e->history_offset : nullptr,
+                           f);
+    for (++e; e != end; ++e)
       f = e->term->AddForce1(t, q, v, e->history_size > 0 ? history + e->history_offset : nullptr,
                              f);
     return f;
   }
-  // s (NumSwitches()) at (t, q, v) for a system of one dof (the bits of Switches).
+  // s (NumSwitches()) at (t, q, v) for a system of one dof (the bits of Switches; the
+  // first term before the loop, as in Force1).
   void Switches1(double t, double q, double v, const double* history, double* s) const {
-    for (const Switching& sw : switching_)
-      sw.term->Switches1(t, q, v, sw.history_size > 0 ? history + sw.history_offset : nullptr,
-                         s + sw.offset);
+    auto sw = switching_.begin();
+    const auto end = switching_.end();
+    if (sw == end) return;
+    sw->term->Switches1(t, q, v, sw->history_size > 0 ? history + sw->history_offset : nullptr,
+                        s + sw->offset);
+    for (++sw; sw != end; ++sw)
+      sw->term->Switches1(t, q, v, sw->history_size > 0 ? history + sw->history_offset : nullptr,
+                          s + sw->offset);
   }
   // one dof, and every term has the one-dof form (Force1 and Switches1 allocate nothing).
   bool HasScalarForm() const;
