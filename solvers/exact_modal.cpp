@@ -574,7 +574,7 @@ void ExactModal::WholeSteps1N(State& state, int64_t n_target) {
   int* sign = sign_.data();
   const double* hist = state.history.data();
   auto force = [&](double t, double z, double zv) {
-    double out;
+    double out = 0.0;  // NodeForce writes it (g++ cannot see it in a unity build)
     if constexpr (kScalar) {
       out = sys_->Force1(t, z, zv, hist);
     } else {
