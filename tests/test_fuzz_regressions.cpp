@@ -8,8 +8,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
+#include "railquake_config.h"
 #include "studies/io/profile_io.h"
 #include "core/excitation/ground_motion.h"
 #include "core/verify.h"
@@ -100,6 +102,21 @@ TEST_F(FuzzRegressions, ModelNodeIdBeyondIntIsRefusedWithItsPath) {
   const std::string e = InputErrorOf([&] { ReadModelFile(file); });
   EXPECT_TRUE(Has(e, file + ": /beams/0/nodes")) << e;
   EXPECT_TRUE(Has(e, "1e+20")) << e;
+}
+
+// fuzz_model_file (1e6-input run, 25 Dec 2026): the paper viaduct with its rail pads at
+// "spacing_m": 1e-300 crashed (SIGSEGV): the pad count 4e301 was converted to int before any
+// size check (undefined; an empty list then read at its end)
+TEST_F(FuzzRegressions, ViaductPadSpacingThatAsksTooManyNodesIsRefusedWithItsPath) {
+  std::ifstream in(std::string(RAILQUAKE_SOURCE_DIR) + "/data/structures/paper_viaduct.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "\"spacing_m\": 0.625";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "\"spacing_m\": 1e-300");
+  const std::string file = Write("v.json", text);
+  const std::string e = InputErrorOf([&] { ReadModelFile(file); });
+  EXPECT_TRUE(Has(e, file + ": /rail/pads/spacing_m")) << e;
+  EXPECT_TRUE(Has(e, "--max-model-dofs")) << e;
 }
 
 // fuzz_ground_motion: a text record at "dt_s": 1e308 was read into a record whose end time

@@ -72,7 +72,10 @@ int IndexOf(const std::vector<double>& stations, double x, double tol) {
 // k step for k = 0, 1, ... up to length, plus length itself when the grid misses it
 std::vector<double> Grid(double step, double length, bool close_at_end) {
   std::vector<double> out;
-  const int n = static_cast<int>(std::floor(length / step + 1e-9));
+  const double count = std::floor(length / step + 1e-9);
+  RQ_VERIFY(count >= 0.0 && count < 1e8, "viaduct: " << count << " stations of " << step
+                                                      << " m on " << length << " m (the reader caps the model size)");
+  const int n = static_cast<int>(count);
   for (int k = 0; k <= n; ++k) out.push_back(k * step);
   if (close_at_end && length - out.back() > 1e-9 * length) out.push_back(length);
   return out;

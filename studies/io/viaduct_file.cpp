@@ -183,6 +183,18 @@ st::ViaductParameters ReadViaductFile(const std::string& path) {
                         "spans, divisions_per_span, divisions_across, column elements)",
                         6 * nodes, static_cast<double>(Limits().max_model_dofs),
                         "--max-model-dofs");
+    // and the track's: a rail node and a ladder-beam node (2 rails a track) at every pad and
+    // every pipe along the viaduct (a spacing of 1e-300 m asks for 1e301 of them)
+    const double length = p.n_spans * p.span_m;
+    const double tracks = 2.0 * static_cast<double>(p.track_centres_y_m.size());
+    const double pads = tracks * 2.0 * (length / p.pad_spacing_m);
+    const double pipes = tracks * 2.0 * (length / p.pipe_spacing_m);
+    if (6 * (nodes + pads + pipes) > static_cast<double>(Limits().max_model_dofs))
+      RefuseBeyondLimit(path + (pads >= pipes ? ": /rail/pads/spacing_m" : ": /track/pipes/spacing_m"),
+                        "dofs (at least 6 per node of the slab, its beams, the columns and the "
+                        "track: a rail and a ladder-beam node per rail at every pad and pipe)",
+                        6 * (nodes + pads + pipes), static_cast<double>(Limits().max_model_dofs),
+                        "--max-model-dofs");
   }
   try {
     p.Validate();
