@@ -1,14 +1,18 @@
 #include "railquake_config.h"
 #include "verification/scenario_report.h"
 
+#include <atomic>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
+#include "core/verify.h"
 #include "solvers/exact_modal.h"
 #include "solvers/newmark.h"
 #include "solvers/state_jumps.h"
@@ -16,6 +20,7 @@
 #include "studies/batch/overrides.h"
 #include "studies/io/json_reader.h"
 #include "studies/output/output_dir.h"
+#include "studies/output/stop_signal.h"
 #include "studies/scenario_study.h"
 #include "studies/train_study.h"
 #include "verification/baseline.h"
@@ -250,6 +255,14 @@ struct Results {
   double ref_pier_change = 0.0, ref_wheel_change = 0.0;
 };
 
+// the studies that run beside the batch (RunScenarioReport) poll this between steps: set when
+// the report itself stops (an exception in the main thread), like a signal.
+std::atomic<bool> g_side_cancel{false};
+void PollSide() {
+  ThrowIfStopRequested();
+  if (g_side_cancel.load(std::memory_order_relaxed)) throw Interrupted(0);
+}
+
 // from the entry window's state at t0 (the car on the viaduct, shaking), a window of
 // length T by exact m1 and Newmark at 1e-5, 1e-6, 1e-7 s against exact m3 at 1e-6 s
 // (order 6): the end-of-window pier-top displacement and the leading right wheel's d_y.
@@ -304,6 +317,7 @@ void RoundOff(const nlohmann::json& window_root, Results& r, bool quiet) {
   r.ref_wheel_change = ref_dy - dy0;
   for (const double dt : {1e-5, 1e-6, 1e-7}) {
     for (int method = 0; method < 2; ++method) {
+      PollSide();
       if (!quiet)
         std::cerr << "railquake: verify scenario: round-off, " << (method == 0 ? "exact" : "newmark")
                   << " dt " << dt << " ...\n";
@@ -332,24 +346,18 @@ void RoundOff(const nlohmann::json& window_root, Results& r, bool quiet) {
   }
 }
 
-// from the main run's state at t0 (shortly before its first derailment), a window of
-// length T at each dt, the wheels read at every step: the first derailment (time, wheel,
-// side), the first guard contact and the peak guard force. the state at t0 comes from the
-// scenario's own integrator and step.
-void DtStudy(const nlohmann::json& root, double t0, double T, Results& r, bool quiet) {
-  const ScenarioStudy study = ParseScenarioStudy(root, StudyFile());
-  ScenarioModel sm = BuildScenario(study, true);
+// the start of the time-step study: t0 = 0.01 s below the first derailment less 0.05 s.
+double DtStart(double t_derail) { return std::max(0.0, std::floor((t_derail - 0.05) * 100.0) / 100.0); }
+
+// the windows of the time-step study from the state s (at t0), each of length T at each dt,
+// the wheels read at every step: the first derailment (time, wheel, side), the first guard
+// contact and the peak guard force.
+void DtWindows(const ScenarioModel& sm, const ScenarioStudy& study, const State& s, double T,
+               Results& r, bool quiet) {
   const coupled::TrainOnStructure& c = sm.coupled;
   const SecondOrderSystem& sys = *c.system;
-  const double h0 = study.integrator.dt_s;
-  r.dt_t0 = t0;
+  r.dt_t0 = s.time();
   r.dt_window = T;
-  State s = c.InitialState(0.0, h0);
-  {
-    std::unique_ptr<Integrator> ex = MakeScenarioIntegrator(study.integrator, c);
-    ex->Initialize(sys, s);
-    ex->AdvanceTo(s, std::llround(t0 / h0));
-  }
   std::vector<contact::WheelReading> rd;
   // steps that divide the scenario's 1e-4 s, so that a block copy falls on a step
   for (const double dt : {1e-4, 2e-5, 1e-5, 2e-6, 1e-6}) {
@@ -374,6 +382,7 @@ void DtStudy(const nlohmann::json& root, double t0, double T, Results& r, bool q
     const int64_t n_end = std::llround(T / dt);
     try {
       for (int64_t n = 1; n <= n_end; ++n) {
+        PollSide();
         ex.AdvanceTo(y, n);
         c.Read(y, rd);
         const double t = y.time();
@@ -402,6 +411,61 @@ void DtStudy(const nlohmann::json& root, double t0, double T, Results& r, bool q
     row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     r.dt_rows.push_back(row);
   }
+}
+
+// the time-step study from the main run's state at t0 (shortly before its first derailment):
+// the state at t0 comes from the scenario's own integrator and step.
+void DtStudy(const nlohmann::json& root, double t0, double T, Results& r, bool quiet) {
+  const ScenarioStudy study = ParseScenarioStudy(root, StudyFile());
+  ScenarioModel sm = BuildScenario(study, true);
+  const coupled::TrainOnStructure& c = sm.coupled;
+  const double h0 = study.integrator.dt_s;
+  State s = c.InitialState(0.0, h0);
+  std::unique_ptr<Integrator> ex = MakeScenarioIntegrator(study.integrator, c);
+  ex->Initialize(*c.system, s);
+  ex->AdvanceTo(s, std::llround(t0 / h0));
+  DtWindows(sm, study, s, T, r, quiet);
+}
+
+// the same study without the main run's result, so that it can run beside the batch that
+// makes it: the scenario integrated from 0 by its own integrator and step, the wheels read
+// after every step as the run loop reads them (so the first derailment is the main run's
+// event), the state kept at every start the study could take; then the windows from
+// DtStart(first derailment). returns that derailment's time (< 0: none by t_end, no windows).
+double DtStudyAtFirstDerailment(const nlohmann::json& root, double T, Results& r) {
+  const ScenarioStudy study = ParseScenarioStudy(root, StudyFile());
+  ScenarioModel sm = BuildScenario(study, true);
+  const coupled::TrainOnStructure& c = sm.coupled;
+  const double h0 = study.integrator.dt_s;
+  State s = c.InitialState(0.0, h0);
+  std::unique_ptr<Integrator> ex = MakeScenarioIntegrator(study.integrator, c);
+  ex->Initialize(*c.system, s);
+  std::map<int64_t, State> starts;  // at n = llround(t0 / h0), t0 = 0, 0.01, 0.02, ...
+  int next = 0;
+  const auto keep = [&](const State& x) {
+    while (std::llround(next * 0.01 / h0) < x.n) ++next;
+    if (std::llround(next * 0.01 / h0) == x.n) starts.emplace(x.n, x);
+  };
+  keep(s);
+  std::vector<contact::WheelReading> rd;
+  const int64_t n_end = std::llround(study.t_end_s / h0);
+  double t_d = -1.0;
+  for (int64_t n = 1; n <= n_end && t_d < 0; ++n) {
+    PollSide();
+    ex->AdvanceTo(s, n);
+    keep(s);
+    c.Read(s, rd);
+    for (const contact::WheelReading& w : rd)
+      if (w.state == contact::WheelState::kDerailedField || w.state == contact::WheelState::kDerailedGauge)
+        t_d = s.time();
+    // a later derailment starts later: the starts before this step's are not needed any more
+    starts.erase(starts.begin(), starts.lower_bound(std::llround(DtStart(s.time()) / h0)));
+  }
+  if (t_d < 0) return t_d;
+  const auto at = starts.find(std::llround(DtStart(t_d) / h0));
+  RQ_VERIFY(at != starts.end(), "time-step study: no state kept at t0 = " << DtStart(t_d));
+  DtWindows(sm, study, at->second, T, r, true);
+  return t_d;
 }
 
 verification::Check Agree(const std::string& name, const std::string& ref, double computed,
@@ -936,7 +1000,35 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
       runs.Add("scan_" + F(f), F(f) + " Hz", j, out / "runs" / ("frequency_" + F(f) + "Hz"), true);
     }
   }
-  runs.RunAll();
+  // the round-off study and the time-step study (which finds the first derailment itself)
+  // need no run of the batch: they run beside it, in a thread of this process
+  Results side;
+  double side_t_derail = -1.0;
+  std::exception_ptr side_error;
+  std::thread side_thread;
+  if (!quick) {
+    if (!quiet)
+      std::cerr << "railquake: verify scenario: the round-off and time-step studies run beside the "
+                   "batch, in this process\n";
+    g_side_cancel = false;
+    side_thread = std::thread([&] {
+      try {
+        RoundOff(w, side, true);
+        side_t_derail = DtStudyAtFirstDerailment(base, 0.5, side);
+      } catch (...) {
+        side_error = std::current_exception();
+      }
+    });
+  }
+  try {
+    runs.RunAll();
+  } catch (...) {
+    g_side_cancel = true;
+    if (side_thread.joinable()) side_thread.join();
+    throw;
+  }
+  if (side_thread.joinable()) side_thread.join();
+  if (side_error) std::rethrow_exception(side_error);
 
   r.main = runs.Get("main");
   r.w_exact = runs.Get("window_exact");
@@ -964,12 +1056,26 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
     const Run* derailing = r.derailed_main ? &r.main
                            : r.smallest_derailing_amplitude > 0 ? &r.derailing : nullptr;
     if (derailing) {
-      nlohmann::json j = base;
-      if (!r.derailed_main) j["ground_motion"]["sine"]["amplitude_m_s2"] = r.smallest_derailing_amplitude;
       const double t_d = FirstDerail(derailing->summary).t_s;
-      DtStudy(j, std::max(0.0, std::floor((t_d - 0.05) * 100.0) / 100.0), 0.5, r, quiet);
+      if (r.derailed_main && side_t_derail >= 0 && DtStart(side_t_derail) == DtStart(t_d)) {
+        r.dt_rows = side.dt_rows;  // from the same state as the main run's at t0
+        r.dt_t0 = side.dt_t0;
+        r.dt_window = side.dt_window;
+      } else {
+        if (!quiet && r.derailed_main)
+          std::cerr << "railquake: verify scenario: the time-step study's own run derailed at "
+                    << side_t_derail << " s, the main run at " << t_d
+                    << " s: the study again, from the main run's state\n";
+        nlohmann::json j = base;
+        if (!r.derailed_main) j["ground_motion"]["sine"]["amplitude_m_s2"] = r.smallest_derailing_amplitude;
+        DtStudy(j, DtStart(t_d), 0.5, r, quiet);
+      }
     }
-    RoundOff(w, r, quiet);
+    r.roundoff = side.roundoff;
+    r.roundoff_t0 = side.roundoff_t0;
+    r.roundoff_window = side.roundoff_window;
+    r.ref_pier_change = side.ref_pier_change;
+    r.ref_wheel_change = side.ref_wheel_change;
   }
   const CheckSources sources = {{"the coupled scenario against other methods and itself at dt / 2",
                                  [&r] { return MakeChecks(r); }, quick ? kQuickChecks : kFullChecks}};
