@@ -12,6 +12,7 @@
 //   railquake bench [--quick]
 //   railquake bench batch [--quick]
 //   railquake bench sdof [--quick]
+//   railquake bench jacobian [--quick]
 //
 // exit status: 0 done, 2 bad input (nothing written), 3 a step failed (what was
 // computed is in DIR, summary.json says "failed"), 128 + N stopped by signal N (SIGTERM,
@@ -20,6 +21,8 @@
 // 1 anything else.
 #include "railquake_config.h"
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstddef>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -37,6 +40,7 @@
 #include "studies/output/stop_signal.h"
 #include "studies/study_registry.h"
 #include "studies/study_runner.h"
+#include "verification/bench_jacobian.h"
 #include "verification/bench_sdof.h"
 #include "verification/bench_scenario.h"
 #include "verification/bench_train.h"
@@ -46,7 +50,54 @@
 #include "verification/scenario_report.h"
 #include "verification/train_report.h"
 
+// the heap allocation counter of `railquake bench jacobian` (the same interposition as
+// tests/allocation_counter.h): while g_count_allocations is set, every malloc, calloc and
+// realloc of the process is counted (operator new, Eigen and SUNDIALS all allocate through
+// malloc). glibc only, and not under AddressSanitizer, which owns malloc: the bench then
+// prints n/a.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RQ_CLI_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define RQ_CLI_ASAN 1
+#endif
+#if defined(__GLIBC__) && !defined(RQ_CLI_ASAN)
+#define RQ_CLI_COUNT_ALLOCATIONS 1
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t n, size_t size);
+void* __libc_realloc(void* p, size_t size);
+}
 namespace {
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+extern "C" void* malloc(size_t size) noexcept {
+  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(size_t n, size_t size) noexcept {
+  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_calloc(n, size);
+}
+extern "C" void* realloc(void* p, size_t size) noexcept {
+  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_realloc(p, size);
+}
+#endif
+
+namespace {
+
+// the allocation counter above, when malloc is counted here.
+rq::AllocationCounter Allocations() {
+#ifdef RQ_CLI_COUNT_ALLOCATIONS
+  return {&g_count_allocations, &g_allocations};
+#else
+  return {};
+#endif
+}
 
 // a validator of a finite number in (lo, hi] (CLI11's PositiveNumber and Range let "nan"
 // through)
@@ -88,6 +139,7 @@ struct Commands {
   CLI::App* bench = nullptr;
   CLI::App* bench_batch = nullptr;
   CLI::App* bench_sdof = nullptr;
+  CLI::App* bench_jacobian = nullptr;
 };
 
 // `run` and `batch`.
@@ -179,6 +231,9 @@ void AddToolCommands(CLI::App& app, Commands& c) {
   c.bench_sdof = c.bench->add_subcommand(
       "sdof", "only the seed §6.1 table and the exact m=1 path against its hand-written loop");
   c.bench_sdof->add_flag("--quick", c.quick, "fewer steps");
+  c.bench_jacobian = c.bench->add_subcommand(
+      "jacobian", "the coupled Jacobian of the §6.2 model: ns and heap allocations per call (Newmark's Newton matrix; Newmark, IDA, CVODE steps)");
+  c.bench_jacobian->add_flag("--quick", c.quick, "fewer calls");
 }
 
 // runs the parsed command; returns the exit status (exceptions go to main).
@@ -226,6 +281,8 @@ int Dispatch(const Commands& c) {
     rq::batch::RunBatchBench(std::cout, c.quick);
   } else if (*c.bench && *c.bench_sdof) {
     rq::RunSdofBenchmark(std::cout, c.quick);
+  } else if (*c.bench && *c.bench_jacobian) {
+    rq::RunJacobianBench(std::cout, c.quick, Allocations());
   } else if (*c.bench) {
     rq::RunSdofBenchmark(std::cout, c.quick);
     rq::RunViaductBench(std::cout, c.quick);
