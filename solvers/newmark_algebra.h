@@ -6,8 +6,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
-#include <cmath>
-#include <limits>
+#include <vector>
 
 #include "core/second_order_system.h"
 #include "solvers/newmark.h"
@@ -48,58 +47,79 @@ inline bool SameTriplets(const Triplets& a, const Triplets& b, bool compare_valu
   return true;
 }
 
+// the symmetry test of the factorisations: |A - A^T|_F <= 100 eps |A|_F.
+bool IsSymmetric(const SparseMatrix& a);
+
+// the same test on the values of a matrix of one fixed pattern, without forming A^T or
+// A - A^T: the same sums in the same order as Eigen's norm() of those (column by column,
+// rows ascending, over the union of the patterns of A and A^T), so the same answer.
+class SymmetryTest {
+ public:
+  // for the pattern of a (compressed).
+  void Build(const SparseMatrix& a);
+  bool operator()(const SparseMatrix& a) const;
+
+ private:
+  struct Pair {
+    int ij, ji;  // the value slots of (i, j) and (j, i) in A, -1 when not stored
+  };
+  std::vector<Pair> pairs_;  // the union pattern in Eigen's order
+};
+
+// SimplicialLDLT that factors on its analysis without allocating: its factorize() builds
+// the permuted upper triangle P A P^T anew on every call; here it is built once per
+// pattern (by the same Eigen expression, on the slot indices) and refilled in place.
+class InPlaceLdlt : public Eigen::SimplicialLDLT<SparseMatrix> {
+ public:
+  // the analysis (the ordering, the elimination tree, the storage of L) for a's pattern.
+  void Analyze(const SparseMatrix& a);
+  // LDLT of a (the pattern of the last Analyze): the same arithmetic as factorize(a).
+  void Factorize(const SparseMatrix& a);
+  const Vector& D() const { return m_diag; }
+
+ private:
+  SparseMatrix permuted_;  // P A P^T, upper triangle
+  std::vector<int> from_;  // permuted_'s value k is a's value from_[k]
+};
+
 // one factorisation: LDLT when symmetric, LU otherwise or when LDLT fails.
 class NewtonFactor {
  public:
-  bool Compute(const SparseMatrix& a, bool same_pattern) {
-    const SparseMatrix at = a.transpose();
-    const bool symmetric =
-        (a - at).norm() <= 100.0 * std::numeric_limits<double>::epsilon() * a.norm();
-    if (symmetric) {
-      if (same_pattern && ldlt_ok_)
-        ldlt_.factorize(a);
-      else
-        ldlt_.compute(a);
-      if (ldlt_.info() == Eigen::Success) {
-        d_ = ldlt_.vectorD();  // a copy: vectorD() returns by value
-        if ((d_.array() != 0.0).all() && d_.allFinite()) {
-          ldlt_ok_ = true;
-          use_ldlt_ = true;
-          return true;
-        }
-      }
-    }
-    ldlt_ok_ = false;
-    use_ldlt_ = false;
-    lu_.compute(a);
-    return lu_.info() == Eigen::Success;
-  }
+  // symmetric: IsSymmetric(a). same_pattern: a has the pattern of the previous call, so
+  // that its analysis is reused (the factorisation is the same as a fresh one).
+  bool Compute(const SparseMatrix& a, bool symmetric, bool same_pattern);
   bool UsesLdlt() const { return use_ldlt_; }
   // x (n) = A^-1 rhs; tmp (n) is workspace. the LDLT solve is spelled out so that it
-  // does not allocate (Eigen's in-place permutation does).
-  void Solve(const Vector& rhs, Vector& x, Vector& tmp) const {
-    if (!use_ldlt_) {
-      x = lu_.solve(rhs);
-      return;
-    }
-    if (ldlt_.permutationP().size() > 0)
-      tmp = ldlt_.permutationP() * rhs;
-    else
-      tmp = rhs;
-    ldlt_.matrixL().solveInPlace(tmp);
-    tmp.array() /= d_.array();
-    ldlt_.matrixU().solveInPlace(tmp);
-    if (ldlt_.permutationPinv().size() > 0)
-      x = ldlt_.permutationPinv() * tmp;
-    else
-      x = tmp;
-  }
+  // does not allocate (Eigen's in-place permutation does); the LU solve allocates.
+  void Solve(const Vector& rhs, Vector& x, Vector& tmp) const;
 
  private:
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt_;
+  InPlaceLdlt ldlt_;
   Vector d_;  // (n) the LDLT pivots
   Eigen::SparseLU<SparseMatrix> lu_;
-  bool use_ldlt_ = false, ldlt_ok_ = false;
+  bool use_ldlt_ = false;
+  bool ldlt_analysed_ = false, lu_analysed_ = false;  // for the pattern of the last call
+};
+
+// the Newton matrix A_lin - w (cq dfdq + cv dfdv) on the pattern of the terms' triplets:
+// built by setFromTriplets when the pattern (the rows and columns of the triplet lists)
+// changes, otherwise refilled in place: each value slot gets the sum of its triplets in
+// the order of the list (the first one assigned), which is setFromTriplets' order of
+// summing duplicates, so the values have the same bits.
+class NewtonMatrix {
+ public:
+  // same_pattern: the triplets have the rows and columns of the previous call.
+  void Set(const SparseMatrix& a_lin, const FormMatrix& fm, const Triplets& tq,
+           const Triplets& tv, bool same_pattern);
+  const SparseMatrix& matrix() const { return a_; }
+  bool Symmetric() const { return symmetric_(a_); }
+
+ private:
+  SparseMatrix a_;
+  std::vector<int> slot_;   // (nnz(a_lin) + |tq| + |tv|) the value slot of each triplet
+  std::vector<char> first_;  // the triplet is its slot's first
+  Triplets all_;
+  SymmetryTest symmetric_;
 };
 
 class SparseAlgebra {
@@ -111,7 +131,7 @@ class SparseAlgebra {
       : sys_(sys), fm_(fm), n_(sys.size()), tmp_(Vector::Zero(n_)) {
     a_lin_ = fm.cm * sys.mass() + fm.cc * sys.damping() + fm.ck * sys.stiffness();
     a_lin_.makeCompressed();
-    lin_ok_ = lin_.Compute(a_lin_, false);
+    lin_ok_ = lin_.Compute(a_lin_, IsSymmetric(a_lin_), false);
     tq_.reserve(16);
     tv_.reserve(16);
   }
@@ -126,7 +146,9 @@ class SparseAlgebra {
   }
 
   // J_x at (t, q, v). refactors only when the Jacobian's pattern or values changed
-  // since the last Newton factorisation; an empty Jacobian uses the linear one.
+  // since the last Newton factorisation; an empty Jacobian uses the linear one. on an
+  // unchanged pattern nothing is allocated here (the terms' own Jacobians and SparseLU
+  // may allocate).
   bool Jacobian(double t, const Vector& q, const Vector& v, const Vector& history) {
     CollectJacobian(sys_, t, q, v, history, tq_, tv_);
     if (tq_.empty() && tv_.empty()) {
@@ -137,19 +159,12 @@ class SparseAlgebra {
     if (jac_ok_ && SameTriplets(tq_, fact_tq_, true) && SameTriplets(tv_, fact_tv_, true))
       return true;
     const bool same_pattern =
-        jac_ok_ && SameTriplets(tq_, fact_tq_, false) && SameTriplets(tv_, fact_tv_, false);
-    Triplets all;
-    all.reserve(static_cast<size_t>(a_lin_.nonZeros()) + tq_.size() + tv_.size());
-    for (int j = 0; j < a_lin_.outerSize(); ++j)
-      for (SparseMatrix::InnerIterator it(a_lin_, j); it; ++it)
-        all.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
-    for (const Triplet& e : tq_) all.emplace_back(e.row(), e.col(), -fm_.w * fm_.cq * e.value());
-    for (const Triplet& e : tv_) all.emplace_back(e.row(), e.col(), -fm_.w * fm_.cv * e.value());
-    a_jac_.resize(n_, n_);
-    a_jac_.setFromTriplets(all.begin(), all.end());
+        has_jac_ && SameTriplets(tq_, fact_tq_, false) && SameTriplets(tv_, fact_tv_, false);
+    newton_.Set(a_lin_, fm_, tq_, tv_, same_pattern);
+    has_jac_ = true;
     fact_tq_ = tq_;
     fact_tv_ = tv_;
-    jac_ok_ = jac_.Compute(a_jac_, same_pattern);
+    jac_ok_ = jac_.Compute(newton_.matrix(), newton_.Symmetric(), same_pattern);
     return jac_ok_;
   }
   bool HasJacobian() const { return active_; }
@@ -167,9 +182,11 @@ class SparseAlgebra {
   const SecondOrderSystem& sys_;
   FormMatrix fm_;
   int n_;
-  SparseMatrix a_lin_, a_jac_;
+  SparseMatrix a_lin_;
+  NewtonMatrix newton_;
   NewtonFactor lin_, jac_;
   bool lin_ok_ = false, jac_ok_ = false, active_ = false;
+  bool has_jac_ = false;  // newton_ holds the pattern of fact_tq_, fact_tv_
   Triplets tq_, tv_, fact_tq_, fact_tv_;
   Vector tmp_;
 };

@@ -320,6 +320,8 @@ void WriteDense(const SparseMatrix& j, SUNMatrix a);
 class GrowingPattern {
  public:
   bool Write(const SparseMatrix& j, SUNMatrix a);
+  // the pattern written by the last Write (n x n, compressed, values 1).
+  const SparseMatrix& pattern() const { return pattern_; }
 
  private:
   SparseMatrix pattern_;  // structure only

@@ -2,6 +2,11 @@
 
 #include <ida/ida.h>
 #include <ida/ida_ls.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <vector>
 
 #include "solvers/sundials_common.h"
 
@@ -45,10 +50,19 @@ struct Ida::Impl {
 
   sundials::MassSolver mass;
 
-  // iteration matrix (3), rebuilt per evaluation
+  // iteration matrix (3): assembled from Eigen matrices when the pattern of the terms'
+  // triplets changes (and for our own differences), otherwise refilled in place (Refill)
   SparseMatrix dfdq, dfdv, jac;
   Triplets jac_triplets;
   sundials::GrowingPattern pattern;
+  // the refill, for the pattern of the triplets ptq, ptv (the rows and columns only): the
+  // triplets' slots in dfdq, dfdv (and whether each is its slot's first), the slot in jac
+  // of each entry of Assemble's list, and each jac slot's place in the SUNMatrix data
+  bool refill_ok = false;
+  Triplets tq, tv, ptq, ptv;
+  std::vector<int> q_slot, v_slot, j_slot, target;
+  std::vector<char> q_first, v_first, j_first;
+  Vector dq, dv, jv;  // the values of dfdq, dfdv, jac
 
   // callback workspace (n), preallocated
   Vector q, v, f, rhs, acc;
@@ -68,6 +82,14 @@ struct Ida::Impl {
   // acc (n) = M^-1 (f - C v - K q) at (t, q, v) (the members q, v).
   void EvalAcceleration(double t);
   void EvalJacobian(double t, double cj, const double* y, SUNMatrix j);
+  // (3) from dfdq, dfdv into j: the triplets of every block, jac, then the copy.
+  void Assemble(double cj, SUNMatrix j);
+  // after Assemble from the terms' triplets tq, tv: the maps of Refill for their pattern.
+  void BuildRefill();
+  // (3) into j for triplets tq, tv of the pattern of the last BuildRefill, with the same
+  // sums in the same order as Assemble (setFromTriplets sums duplicates in list order,
+  // the copies add each value to 0.0): the same bits, and nothing allocated.
+  void Refill(double cj, SUNMatrix j);
 
   // yy = [q; v] from the state, yp = [v; a] consistent with it.
   void LoadState(const State& state);
@@ -124,11 +146,37 @@ void Ida::Impl::EvalAcceleration(double t) {
 void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j) {
   q = Eigen::Map<const Vector>(yd, n);
   v = Eigen::Map<const Vector>(yd + n, n);
-  if (own_differences)
+  if (own_differences) {
     differences.Evaluate(*sys, t, q, v, hist.history(), opt.rtol, opt.atol, dfdq, dfdv,
                          force_evals);
-  else
-    sys->ForceJacobian(t, q, v, hist.history(), dfdq, dfdv);
+    Assemble(cj, j);
+    return;
+  }
+  // SecondOrderSystem::ForceJacobian's triplets, into lists that keep their capacity
+  tq.clear();
+  tv.clear();
+  sys->AddJacobianTriplets(t, q, v, hist.history(), tq, tv);
+  const auto same = [](const Triplets& a, const Triplets& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a[i].row() != b[i].row() || a[i].col() != b[i].col()) return false;
+    return true;
+  };
+  if (refill_ok && same(tq, ptq) && same(tv, ptv)) {
+    Refill(cj, j);
+    return;
+  }
+  dfdq.resize(n, n);
+  dfdv.resize(n, n);
+  dfdq.setFromTriplets(tq.begin(), tq.end());
+  dfdv.setFromTriplets(tv.begin(), tv.end());
+  Assemble(cj, j);
+  BuildRefill();
+  ptq = tq;
+  ptv = tv;
+}
+
+void Ida::Impl::Assemble(double cj, SUNMatrix j) {
   // (3): [c_j I, -I; K - df/dq, C - df/dv + c_j M], the full diagonal structural
   jac_triplets.clear();
   for (int i = 0; i < n; ++i) {
@@ -144,6 +192,119 @@ void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j)
   jac.resize(2 * n, 2 * n);
   jac.setFromTriplets(jac_triplets.begin(), jac_triplets.end());
   sundials::WriteJacobian(kNames, opt.sparse, jac, j, pattern, ls.get());
+}
+
+namespace {
+
+// the slot of (r, c) in the compressed matrix m; -1 when it has none.
+int SlotOf(const SparseMatrix& m, int r, int c) {
+  const int* inner = m.innerIndexPtr();
+  const int* end = inner + m.outerIndexPtr()[c + 1];
+  const int* s = std::lower_bound(inner + m.outerIndexPtr()[c], end, r);
+  return s != end && *s == r ? static_cast<int>(s - inner) : -1;
+}
+
+// slot[k] = the slot of triplet k in m (compressed from them by setFromTriplets), first[k]
+// = it is the first triplet of its slot.
+void MapTriplets(const Triplets& t, const SparseMatrix& m, std::vector<int>& slot,
+                 std::vector<char>& first) {
+  slot.resize(t.size());
+  first.assign(t.size(), 0);
+  std::vector<char> seen(static_cast<size_t>(m.nonZeros()), 0);
+  for (size_t k = 0; k < t.size(); ++k) {
+    const int s = SlotOf(m, t[k].row(), t[k].col());
+    RQ_VERIFY(s >= 0, "ida: a Jacobian triplet has no slot");
+    slot[k] = s;
+    first[k] = !seen[static_cast<size_t>(s)];
+    seen[static_cast<size_t>(s)] = 1;
+  }
+}
+
+// values[slot[k]] = the sum of the triplets of each slot, in list order.
+void SumTriplets(const Triplets& t, const std::vector<int>& slot, const std::vector<char>& first,
+                 Vector& values) {
+  double* out = values.data();
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (first[k])
+      out[slot[k]] = t[k].value();
+    else
+      out[slot[k]] += t[k].value();
+  }
+}
+
+}  // namespace
+
+void Ida::Impl::BuildRefill() {
+  RQ_VERIFY(dfdq.isCompressed() && dfdv.isCompressed() && jac.isCompressed(),
+            "ida: the Jacobian blocks are not compressed");
+  MapTriplets(tq, dfdq, q_slot, q_first);
+  MapTriplets(tv, dfdv, v_slot, v_first);
+  MapTriplets(jac_triplets, jac, j_slot, j_first);
+  dq.setZero(dfdq.nonZeros());
+  dv.setZero(dfdv.nonZeros());
+  jv.setZero(jac.nonZeros());
+  // each slot of jac in the matrix j: the CSC pattern, or column-major dense
+  target.resize(static_cast<size_t>(jac.nonZeros()));
+  const SparseMatrix& p = pattern.pattern();
+  for (int c = 0; c < jac.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(jac, c); it; ++it) {
+      const int r = static_cast<int>(it.row());
+      int t = r + c * 2 * n;
+      if (opt.sparse) {
+        t = SlotOf(p, r, c);
+        RQ_VERIFY(t >= 0, "ida: the Jacobian pattern does not cover the iteration matrix");
+      }
+      target[static_cast<size_t>(&it.value() - jac.valuePtr())] = t;
+    }
+  refill_ok = true;
+}
+
+void Ida::Impl::Refill(double cj, SUNMatrix j) {
+  SumTriplets(tq, q_slot, q_first, dq);
+  SumTriplets(tv, v_slot, v_first, dv);
+  // Assemble's list of triplets, in its order
+  size_t k = 0;
+  double* value = jv.data();
+  const auto put = [&](double x) {
+    if (j_first[k])
+      value[j_slot[k]] = x;
+    else
+      value[j_slot[k]] += x;
+    ++k;
+  };
+  const auto block = [&](const SparseMatrix& b, double scale) {
+    const double* bv = b.valuePtr();
+    for (Eigen::Index i = 0; i < b.nonZeros(); ++i) put(scale * bv[i]);
+  };
+  const auto values = [&](const Vector& b, double scale) {
+    for (Eigen::Index i = 0; i < b.size(); ++i) put(scale * b[i]);
+  };
+  for (int i = 0; i < n; ++i) {
+    put(cj);
+    put(-1.0);
+    put(0.0);
+  }
+  block(sys->stiffness(), 1.0);
+  values(dq, -1.0);
+  block(sys->damping(), 1.0);
+  values(dv, -1.0);
+  block(sys->mass(), cj);
+  // the copy into j: every other entry 0, each of jac's added to 0.0
+  double* data = nullptr;
+  if (opt.sparse) {
+    const SparseMatrix& p = pattern.pattern();
+    const sunindextype nn = 2 * n;
+    sunindextype* col_ptr = SUNSparseMatrix_IndexPointers(j);
+    sunindextype* row_idx = SUNSparseMatrix_IndexValues(j);
+    for (sunindextype c = 0; c <= nn; ++c) col_ptr[c] = p.outerIndexPtr()[c];
+    for (Eigen::Index i = 0; i < p.nonZeros(); ++i) row_idx[i] = p.innerIndexPtr()[i];
+    data = SUNSparseMatrix_Data(j);
+    std::fill(data, data + p.nonZeros(), 0.0);
+  } else {
+    data = SUNDenseMatrix_Data(j);
+    std::fill(data, data + 4 * static_cast<size_t>(n) * n, 0.0);
+  }
+  for (size_t s = 0; s < target.size(); ++s) data[target[s]] = 0.0 + value[s];
 }
 
 void Ida::Impl::Check(int flag, const char* call) const {

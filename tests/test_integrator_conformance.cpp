@@ -610,12 +610,13 @@ TEST_P(Conformance, StepsDoNotAllocate) {
       static_cast<long long>(after.jacobian_evals - before.jacobian_evals),
       static_cast<long long>(after.force_evals - before.force_evals));
   const int64_t jacobians = after.jacobian_evals - before.jacobian_evals;
-  if (count > 0 && !m.fixed_grid() && jacobians > 0) {
-    // CVODE and IDA allocate in their Jacobian evaluation (sundials_cvode.cpp,
-    // sundials_ida.cpp EvalJacobian: SecondOrderSystem::ForceJacobian assembles dfdq,
-    // dfdv from triplets, the 2n x 2n iteration matrix is assembled by setFromTriplets,
-    // CVODE's M^-1 df/dq by MassSolver::Solve(SparseMatrix)), the same number at each,
-    // and nowhere else in a step: the count is a multiple of the Jacobians formed.
+  if (count > 0 && m.family == Family::kCvode && jacobians > 0) {
+    // CVODE allocates in its Jacobian evaluation (sundials_cvode.cpp EvalJacobian:
+    // SecondOrderSystem::ForceJacobian assembles dfdq, dfdv from triplets, the 2n x 2n
+    // matrix is assembled by setFromTriplets, M^-1 df/dq by MassSolver::Solve(
+    // SparseMatrix)), the same number at each, and nowhere else in a step: the count is a
+    // multiple of the Jacobians formed. IDA refills its iteration matrix in place
+    // (sundials_ida.cpp Refill) and must not allocate.
     EXPECT_EQ(count % jacobians, 0) << count << " allocations, " << jacobians << " Jacobians";
     GTEST_SKIP() << count << " allocations in " << steps << " grid steps, "
                  << count / jacobians << " per Jacobian evaluation (" << jacobians

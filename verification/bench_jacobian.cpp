@@ -105,6 +105,15 @@ void RunJacobianBench(std::ostream& out, bool quick, const AllocationCounter& ac
         }
       }), n_trip, "");
 
+  // the terms' forces, for the allocations of the steps below that are not the Jacobian's
+  Vector f(sys.size());
+  Row(out, "force terms' forces (SecondOrderSystem::Force)", Time(reps, ac, [&] {
+        for (long k = 0; k < n_trip; ++k) {
+          const State& x = (k % 2 == 0) ? a : b;
+          sys.Force(x.time(), x.q, x.v, x.history, f);
+        }
+      }), n_trip, "");
+
   // Newmark's Newton matrix at a and b in turn: every call refactors, the pattern unchanged
   {
     detail::SparseAlgebra la(sys, detail::MakeFormMatrix(nm.newmark, dt));

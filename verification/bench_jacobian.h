@@ -3,6 +3,7 @@
 // viaduct, its 31 modes and the viaduct's slots of modes, the wheel-rail contact and
 // creep Jacobians). it prints CPU ns and heap allocations per call of
 //   - the force terms' Jacobian triplets alone (SecondOrderSystem::AddJacobianTriplets),
+//     and their forces (SecondOrderSystem::Force),
 //   - Newmark's Newton matrix (the triplets, the matrix refilled, its symmetry test and
 //     refactorisation; detail::SparseAlgebra::Jacobian) at two states taken in turn, so
 //     that every call refactors on an unchanged pattern,

@@ -1,0 +1,165 @@
+// tests/test_jacobian_allocations.cpp: the coupled Jacobians of Newmark (its Newton
+// matrix: the matrix refilled in place, the symmetry test on its values, LDLT on its
+// analysis) and of IDA (the iteration matrix scattered into the dense or KLU matrix)
+// allocate nothing once their pattern is set up: steps on a coupled nonlinear problem
+// whose Jacobian changes at every iteration (so that every Newton iteration refactors)
+// make no heap allocation after a warm-up. malloc is counted in this binary
+// (tests/allocation_counter.h; glibc, not under AddressSanitizer: the tests skip there).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/force_terms.h"
+#include "core/second_order_system.h"
+#include "solvers/newmark.h"
+#include "solvers/sundials_ida.h"
+
+#include "tests/allocation_counter.h"  // g_count_allocations, g_allocations
+
+namespace rq {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// a hardening link between dofs a and b: f_a = -k d^3, f_b = +k d^3 with d = x_a - x_b,
+// x = q (a spring) or v (a damper); its Jacobian 3 k d^2 [-1 1; 1 -1] is symmetric and
+// changes with the state.
+class CubicLink final : public ForceTerm {
+ public:
+  CubicLink(int a, int b, double k, bool damper) : a_(a), b_(b), k_(k), damper_(damper) {}
+  std::string Name() const override { return damper_ ? "cubic damper" : "cubic spring"; }
+  void AddForce(double, const Vector& q, const Vector& v, Vector& f) const override {
+    const Vector& x = damper_ ? v : q;
+    const double d = x[a_] - x[b_], g = k_ * d * d * d;
+    f[a_] -= g;
+    f[b_] += g;
+  }
+  bool HasJacobian() const override { return true; }
+  void AddJacobian(double, const Vector& q, const Vector& v, Triplets& dfdq,
+                   Triplets& dfdv) const override {
+    const Vector& x = damper_ ? v : q;
+    const double d = x[a_] - x[b_], j = 3.0 * k_ * d * d;
+    Triplets& t = damper_ ? dfdv : dfdq;
+    t.emplace_back(a_, a_, -j);
+    t.emplace_back(a_, b_, j);
+    t.emplace_back(b_, a_, j);
+    t.emplace_back(b_, b_, -j);
+  }
+
+ private:
+  int a_, b_;
+  double k_;
+  bool damper_;
+};
+
+// three modes (1, 2, 3 Hz) linked 0-1 and 1-2 by springs and 1-2 by a damper: dof 1's
+// diagonal entry is the sum of two terms' triplets (a duplicate), dfdq and dfdv are both
+// set, and every Jacobian differs from the last.
+SecondOrderSystem LinkedModes() {
+  Vector omega(3), zeta(3);
+  omega << 2.0 * kPi, 4.0 * kPi, 6.0 * kPi;
+  zeta << 0.02, 0.02, 0.02;
+  SecondOrderSystem s = SecondOrderSystem::ModalDiagonal(omega, zeta);
+  s.AddForceTerm(std::make_shared<CubicLink>(0, 1, 4e3, false));
+  s.AddForceTerm(std::make_shared<CubicLink>(1, 2, 2e3, false));
+  s.AddForceTerm(std::make_shared<CubicLink>(1, 2, 50.0, true));
+  Vector g(3);
+  g << 1.0, -2.0, 0.5;
+  s.AddForceTerm(std::make_shared<ConstantForce>(g));
+  return s;
+}
+
+State Start(double h) {
+  State s = MakeState(3, 0.0, h);
+  s.q << 0.1, -0.05, 0.08;
+  s.v << 0.0, 0.3, -0.2;
+  return s;
+}
+
+bool MallocCounted() {
+  auto* probe = new std::vector<int>(100);
+  g_allocations = 0;
+  g_count_allocations = true;
+  auto* counted = new std::vector<int>(100);
+  g_count_allocations = false;
+  delete counted;
+  delete probe;
+  const bool seen = g_allocations.load() > 0;
+  g_allocations = 0;
+  return seen;
+}
+
+// allocations in steps k0 .. k0 + steps of integ after the warm-up to k0.
+long CountAllocations(Integrator& integ, const SecondOrderSystem& sys, State& s, int64_t k0,
+                      int64_t steps, IntegratorStats& counted) {
+  integ.Initialize(sys, s);
+  integ.AdvanceTo(s, k0);  // the patterns, workspaces and first factorisations set up
+  const IntegratorStats before = integ.stats();
+  g_allocations = 0;
+  g_count_allocations = true;
+  integ.AdvanceTo(s, k0 + steps);
+  g_count_allocations = false;
+  counted = integ.stats();
+  counted.steps -= before.steps;
+  counted.iterations -= before.iterations;
+  counted.jacobian_evals -= before.jacobian_evals;
+  return g_allocations.load();
+}
+
+TEST(JacobianAllocations, NewmarkRefactorsTheCoupledNewtonMatrixWithoutAllocating) {
+#ifndef RQ_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "malloc is not counted here (AddressSanitizer owns it, or not glibc)";
+#else
+  if (!MallocCounted()) GTEST_SKIP() << "malloc is not interposed";
+  const SecondOrderSystem sys = LinkedModes();
+  for (NewmarkForm form : {NewmarkForm::kTotal, NewmarkForm::kIncremental,
+                           NewmarkForm::kAcceleration}) {
+    SCOPED_TRACE(ToString(form));
+    NewmarkOptions o = NewmarkOptions::HHT(-0.05);
+    o.form = form;
+    o.force_rtol = 1e-12;
+    Newmark nm(o);
+    State s = Start(1e-3);
+    IntegratorStats st;
+    const long count = CountAllocations(nm, sys, s, 20, 500, st);
+    std::printf("[ allocs   ] newmark %-12s %ld allocations in %lld steps, %lld Jacobians\n",
+                ToString(form).c_str(), count, static_cast<long long>(st.steps),
+                static_cast<long long>(st.jacobian_evals));
+    // Newton with the Jacobian at every iteration, more than one iteration per step:
+    // the matrix was refilled and refactored at every one
+    EXPECT_EQ(st.jacobian_evals, st.iterations);
+    EXPECT_GT(st.iterations, st.steps);
+    EXPECT_EQ(count, 0);
+  }
+#endif
+}
+
+TEST(JacobianAllocations, IdaFormsTheCoupledIterationMatrixWithoutAllocating) {
+#ifndef RQ_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "malloc is not counted here (AddressSanitizer owns it, or not glibc)";
+#else
+  if (!MallocCounted()) GTEST_SKIP() << "malloc is not interposed";
+  const SecondOrderSystem sys = LinkedModes();
+  for (bool sparse : {false, true}) {
+    SCOPED_TRACE(sparse ? "KLU" : "dense");
+    Ida ida(IdaOptions{.sparse = sparse, .rtol = 1e-9, .atol = 1e-11});
+    State s = Start(1e-3);
+    IntegratorStats st;
+    const long count = CountAllocations(ida, sys, s, 50, 1000, st);
+    std::printf("[ allocs   ] ida %-6s %ld allocations in 1000 grid steps (%lld internal, %lld "
+                "Jacobians)\n",
+                sparse ? "KLU" : "dense", count, static_cast<long long>(st.steps),
+                static_cast<long long>(st.jacobian_evals));
+    EXPECT_GT(st.jacobian_evals, 0);
+    EXPECT_EQ(count, 0);
+  }
+#endif
+}
+
+}  // namespace
+}  // namespace rq
