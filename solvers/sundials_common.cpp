@@ -6,6 +6,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 #include <sunnonlinsol/sunnonlinsol_newton.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -421,6 +422,84 @@ bool GrowingPattern::Write(const SparseMatrix& j, SUNMatrix a) {
   }
   col_ptr[n] = k;
   return grew;
+}
+
+int SlotOf(const SparseMatrix& m, int r, int c) {
+  const int* inner = m.innerIndexPtr();
+  const int* end = inner + m.outerIndexPtr()[c + 1];
+  const int* s = std::lower_bound(inner + m.outerIndexPtr()[c], end, r);
+  return s != end && *s == r ? static_cast<int>(s - inner) : -1;
+}
+
+void MapTriplets(const Triplets& t, const SparseMatrix& m, std::vector<int>& slot,
+                 std::vector<char>& first) {
+  RQ_VERIFY(m.isCompressed(), "Jacobian block is not compressed");
+  slot.resize(t.size());
+  first.assign(t.size(), 0);
+  std::vector<char> seen(static_cast<size_t>(m.nonZeros()), 0);
+  for (size_t k = 0; k < t.size(); ++k) {
+    const int s = SlotOf(m, t[k].row(), t[k].col());
+    RQ_VERIFY(s >= 0, "a Jacobian triplet has no slot");
+    slot[k] = s;
+    first[k] = !seen[static_cast<size_t>(s)];
+    seen[static_cast<size_t>(s)] = 1;
+  }
+}
+
+void SumTriplets(const Triplets& t, const std::vector<int>& slot, const std::vector<char>& first,
+                 Vector& values) {
+  double* out = values.data();
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (first[k])
+      out[slot[k]] = t[k].value();
+    else
+      out[slot[k]] += t[k].value();
+  }
+}
+
+bool SamePattern(const Triplets& a, const Triplets& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].row() != b[i].row() || a[i].col() != b[i].col()) return false;
+  return true;
+}
+
+void MapTargets(bool sparse, const SparseMatrix& jac, const GrowingPattern& pattern,
+                std::vector<int>& target) {
+  RQ_VERIFY(jac.isCompressed(), "iteration matrix is not compressed");
+  target.resize(static_cast<size_t>(jac.nonZeros()));
+  const int rows = static_cast<int>(jac.rows());
+  size_t s = 0;
+  for (int c = 0; c < jac.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(jac, c); it; ++it, ++s) {
+      const int r = static_cast<int>(it.row());
+      int t = r + c * rows;
+      if (sparse) {
+        t = SlotOf(pattern.pattern(), r, c);
+        RQ_VERIFY(t >= 0, "the Jacobian pattern does not cover the iteration matrix");
+      }
+      target[s] = t;
+    }
+}
+
+void WriteValues(bool sparse, const GrowingPattern& pattern, const std::vector<int>& target,
+                 const Vector& values, SUNMatrix a) {
+  double* data = nullptr;
+  if (sparse) {
+    const SparseMatrix& p = pattern.pattern();
+    sunindextype* col_ptr = SUNSparseMatrix_IndexPointers(a);
+    sunindextype* row_idx = SUNSparseMatrix_IndexValues(a);
+    for (Eigen::Index c = 0; c <= p.outerSize(); ++c) col_ptr[c] = p.outerIndexPtr()[c];
+    for (Eigen::Index i = 0; i < p.nonZeros(); ++i) row_idx[i] = p.innerIndexPtr()[i];
+    data = SUNSparseMatrix_Data(a);
+    std::fill(data, data + p.nonZeros(), 0.0);
+  } else {
+    const sunindextype n = SUNDenseMatrix_Rows(a);
+    data = SUNDenseMatrix_Data(a);
+    std::fill(data, data + n * SUNDenseMatrix_Columns(a), 0.0);
+  }
+  const double* v = values.data();
+  for (size_t s = 0; s < target.size(); ++s) data[target[s]] = 0.0 + v[s];
 }
 
 void WriteJacobian(const SolverNames& names, bool sparse, const SparseMatrix& jac, SUNMatrix a,

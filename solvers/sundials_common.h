@@ -22,6 +22,7 @@
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "core/second_order_system.h"
 #include "core/verify.h"
@@ -136,6 +137,9 @@ class MassSolver {
  public:
   void Factor(const SecondOrderSystem& sys);
   bool is_identity() const { return kind_ == Kind::kIdentity; }
+  // a diagonal M other than I: Solve(SparseMatrix) scales row i by inv_diag()[i].
+  bool is_diagonal() const { return kind_ == Kind::kDiagonal; }
+  const Vector& inv_diag() const { return inv_diag_; }
   // x (n) = M^-1 b (n). no heap allocation, except on the LU fallback.
   void Solve(const Vector& b, Eigen::Ref<Vector> x) const;
   // M^-1 b for a sparse b (n x k).
@@ -326,6 +330,32 @@ class GrowingPattern {
  private:
   SparseMatrix pattern_;  // structure only
 };
+
+// the refill of an iteration matrix assembled from Eigen matrices (AddBlock's triplets,
+// setFromTriplets, WriteJacobian) on an unchanged pattern, with the same sums in the same
+// order, so the same bits, and no allocation:
+//   SlotOf(m, r, c)          the slot of (r, c) in the compressed m, -1 when it has none;
+//   MapTriplets(t, m, ...)   slot[k] = the slot of t[k] in m (compressed from t by
+//                            setFromTriplets), first[k]: t[k] is its slot's first;
+//   SumTriplets(t, ...)      values[slot[k]] = the sum of each slot's triplets in list
+//                            order (the first assigned): setFromTriplets' duplicate sums;
+//   SamePattern(a, b)        the rows and columns of a and b are the same;
+//   MapTargets(...)          target[s] = the place of jac's slot s in the data of the
+//                            linear solver's matrix (the CSC of pattern, or dense column
+//                            major);
+//   WriteValues(...)         what WriteJacobian writes for jac with the values `values`
+//                            (of jac's slots) on the pattern of the last write: every
+//                            other entry 0, each value added to 0.0.
+int SlotOf(const SparseMatrix& m, int r, int c);
+void MapTriplets(const Triplets& t, const SparseMatrix& m, std::vector<int>& slot,
+                 std::vector<char>& first);
+void SumTriplets(const Triplets& t, const std::vector<int>& slot, const std::vector<char>& first,
+                 Vector& values);
+bool SamePattern(const Triplets& a, const Triplets& b);
+void MapTargets(bool sparse, const SparseMatrix& jac, const GrowingPattern& pattern,
+                std::vector<int>& target);
+void WriteValues(bool sparse, const GrowingPattern& pattern, const std::vector<int>& target,
+                 const Vector& values, SUNMatrix a);
 
 // the iteration matrix jac into the linear solver's matrix a: dense, or CSC on the
 // growing pattern, KLU redoing its symbolic analysis when the pattern grew (a contact

@@ -3,6 +3,8 @@
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 
+#include <vector>
+
 #include "solvers/sundials_common.h"
 
 namespace rq {
@@ -45,10 +47,18 @@ struct Cvode::Impl {
 
   sundials::MassSolver mass;
 
-  // Jacobian: M^-1 K and M^-1 C once, the rest per evaluation
+  // Jacobian: M^-1 K and M^-1 C once, the rest per evaluation: assembled from Eigen
+  // matrices when the pattern of the terms' triplets changes (and for our own differences
+  // or a mass matrix that is not diagonal), otherwise refilled in place (Refill)
   SparseMatrix minv_k, minv_c, dfdq, dfdv, jac;
   Triplets jac_triplets;
   sundials::GrowingPattern pattern;
+  // the refill for the pattern of the triplets ptq, ptv (rows and columns): as in IDA
+  bool refill_ok = false;
+  Triplets tq, tv, ptq, ptv;
+  std::vector<int> q_slot, v_slot, j_slot, target;
+  std::vector<char> q_first, v_first, j_first;
+  Vector dq, dv, jv;  // the values of dfdq, dfdv, jac
 
   // callback workspace (n), preallocated
   Vector q, v, f, rhs, acc;
@@ -69,6 +79,14 @@ struct Cvode::Impl {
   // acc (n) = M^-1 (f - C v - K q) at (t, q, v) (the members q, v).
   void EvalAcceleration(double t);
   void EvalJacobian(double t, const double* y, SUNMatrix j);
+  // the Jacobian from dfdq, dfdv into j: the triplets of every block, jac, then the copy.
+  void Assemble(SUNMatrix j);
+  // after Assemble from the terms' triplets tq, tv: the maps of Refill for their pattern.
+  void BuildRefill();
+  // the Jacobian into j for triplets tq, tv of the pattern of the last BuildRefill, with
+  // the same sums in the same order as Assemble (M diagonal: M^-1 df/dq keeps df/dq's
+  // pattern, each value scaled as MassSolver::Solve does): the same bits, no allocation.
+  void Refill(SUNMatrix j);
 
   void Create(double t0, const State& state);
   void Reinit(const State& state);
@@ -112,11 +130,35 @@ void Cvode::Impl::EvalAcceleration(double t) {
 void Cvode::Impl::EvalJacobian(double t, const double* yd, SUNMatrix j) {
   q = Eigen::Map<const Vector>(yd, n);
   v = Eigen::Map<const Vector>(yd + n, n);
-  if (own_differences)
+  if (own_differences) {
     differences.Evaluate(*sys, t, q, v, hist.history(), opt.rtol, opt.atol, dfdq, dfdv,
                          force_evals);
-  else
-    sys->ForceJacobian(t, q, v, hist.history(), dfdq, dfdv);
+    Assemble(j);
+    return;
+  }
+  // SecondOrderSystem::ForceJacobian's triplets, into lists that keep their capacity
+  tq.clear();
+  tv.clear();
+  sys->AddJacobianTriplets(t, q, v, hist.history(), tq, tv);
+  const bool diagonal_mass = mass.is_identity() || mass.is_diagonal();
+  if (diagonal_mass && refill_ok && sundials::SamePattern(tq, ptq) &&
+      sundials::SamePattern(tv, ptv)) {
+    Refill(j);
+    return;
+  }
+  dfdq.resize(n, n);
+  dfdv.resize(n, n);
+  dfdq.setFromTriplets(tq.begin(), tq.end());
+  dfdv.setFromTriplets(tv.begin(), tv.end());
+  Assemble(j);
+  if (diagonal_mass) {
+    BuildRefill();
+    ptq = tq;
+    ptv = tv;
+  }
+}
+
+void Cvode::Impl::Assemble(SUNMatrix j) {
   // J = [0, I; M^-1 (df/dq - K), M^-1 (df/dv - C)], the full diagonal kept structural
   jac_triplets.clear();
   for (int i = 0; i < 2 * n; ++i) jac_triplets.emplace_back(i, i, 0.0);
@@ -128,6 +170,54 @@ void Cvode::Impl::EvalJacobian(double t, const double* yd, SUNMatrix j) {
   jac.resize(2 * n, 2 * n);
   jac.setFromTriplets(jac_triplets.begin(), jac_triplets.end());
   sundials::WriteJacobian(kNames, opt.sparse, jac, j, pattern, ls.get());
+}
+
+void Cvode::Impl::BuildRefill() {
+  sundials::MapTriplets(tq, dfdq, q_slot, q_first);
+  sundials::MapTriplets(tv, dfdv, v_slot, v_first);
+  sundials::MapTriplets(jac_triplets, jac, j_slot, j_first);
+  dq.setZero(dfdq.nonZeros());
+  dv.setZero(dfdv.nonZeros());
+  jv.setZero(jac.nonZeros());
+  sundials::MapTargets(opt.sparse, jac, pattern, target);
+  refill_ok = true;
+}
+
+void Cvode::Impl::Refill(SUNMatrix j) {
+  sundials::SumTriplets(tq, q_slot, q_first, dq);
+  sundials::SumTriplets(tv, v_slot, v_first, dv);
+  // Assemble's list of triplets, in its order
+  size_t k = 0;
+  double* value = jv.data();
+  const auto put = [&](double x) {
+    if (j_first[k])
+      value[j_slot[k]] = x;
+    else
+      value[j_slot[k]] += x;
+    ++k;
+  };
+  const auto block = [&](const SparseMatrix& b, double scale) {
+    for (int c = 0; c < b.outerSize(); ++c)
+      for (SparseMatrix::InnerIterator it(b, c); it; ++it) put(scale * it.value());
+  };
+  // M^-1 d (d = df/dq or df/dv on its pattern): MassSolver::Solve's identity copy, or its
+  // diagonal product (each value times inv_diag of its row)
+  const auto scaled = [&](const SparseMatrix& d, const Vector& values) {
+    if (mass.is_identity()) {
+      for (Eigen::Index i = 0; i < values.size(); ++i) put(1.0 * values[i]);
+      return;
+    }
+    const int* row = d.innerIndexPtr();
+    const double* inv = mass.inv_diag().data();
+    for (Eigen::Index i = 0; i < values.size(); ++i) put(1.0 * (values[i] * inv[row[i]]));
+  };
+  for (int i = 0; i < 2 * n; ++i) put(0.0);
+  for (int i = 0; i < n; ++i) put(1.0);
+  block(minv_k, -1.0);
+  block(minv_c, -1.0);
+  if (dq.size() > 0) scaled(dfdq, dq);
+  if (dv.size() > 0) scaled(dfdv, dv);
+  sundials::WriteValues(opt.sparse, pattern, target, jv, j);
 }
 
 void Cvode::Impl::Check(int flag, const char* call) const {

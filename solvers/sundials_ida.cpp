@@ -2,10 +2,7 @@
 
 #include <ida/ida.h>
 #include <ida/ida_ls.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
-#include <algorithm>
 #include <vector>
 
 #include "solvers/sundials_common.h"
@@ -156,13 +153,7 @@ void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j)
   tq.clear();
   tv.clear();
   sys->AddJacobianTriplets(t, q, v, hist.history(), tq, tv);
-  const auto same = [](const Triplets& a, const Triplets& b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 0; i < a.size(); ++i)
-      if (a[i].row() != b[i].row() || a[i].col() != b[i].col()) return false;
-    return true;
-  };
-  if (refill_ok && same(tq, ptq) && same(tv, ptv)) {
+  if (refill_ok && sundials::SamePattern(tq, ptq) && sundials::SamePattern(tv, ptv)) {
     Refill(cj, j);
     return;
   }
@@ -194,74 +185,20 @@ void Ida::Impl::Assemble(double cj, SUNMatrix j) {
   sundials::WriteJacobian(kNames, opt.sparse, jac, j, pattern, ls.get());
 }
 
-namespace {
-
-// the slot of (r, c) in the compressed matrix m; -1 when it has none.
-int SlotOf(const SparseMatrix& m, int r, int c) {
-  const int* inner = m.innerIndexPtr();
-  const int* end = inner + m.outerIndexPtr()[c + 1];
-  const int* s = std::lower_bound(inner + m.outerIndexPtr()[c], end, r);
-  return s != end && *s == r ? static_cast<int>(s - inner) : -1;
-}
-
-// slot[k] = the slot of triplet k in m (compressed from them by setFromTriplets), first[k]
-// = it is the first triplet of its slot.
-void MapTriplets(const Triplets& t, const SparseMatrix& m, std::vector<int>& slot,
-                 std::vector<char>& first) {
-  slot.resize(t.size());
-  first.assign(t.size(), 0);
-  std::vector<char> seen(static_cast<size_t>(m.nonZeros()), 0);
-  for (size_t k = 0; k < t.size(); ++k) {
-    const int s = SlotOf(m, t[k].row(), t[k].col());
-    RQ_VERIFY(s >= 0, "ida: a Jacobian triplet has no slot");
-    slot[k] = s;
-    first[k] = !seen[static_cast<size_t>(s)];
-    seen[static_cast<size_t>(s)] = 1;
-  }
-}
-
-// values[slot[k]] = the sum of the triplets of each slot, in list order.
-void SumTriplets(const Triplets& t, const std::vector<int>& slot, const std::vector<char>& first,
-                 Vector& values) {
-  double* out = values.data();
-  for (size_t k = 0; k < t.size(); ++k) {
-    if (first[k])
-      out[slot[k]] = t[k].value();
-    else
-      out[slot[k]] += t[k].value();
-  }
-}
-
-}  // namespace
-
 void Ida::Impl::BuildRefill() {
-  RQ_VERIFY(dfdq.isCompressed() && dfdv.isCompressed() && jac.isCompressed(),
-            "ida: the Jacobian blocks are not compressed");
-  MapTriplets(tq, dfdq, q_slot, q_first);
-  MapTriplets(tv, dfdv, v_slot, v_first);
-  MapTriplets(jac_triplets, jac, j_slot, j_first);
+  sundials::MapTriplets(tq, dfdq, q_slot, q_first);
+  sundials::MapTriplets(tv, dfdv, v_slot, v_first);
+  sundials::MapTriplets(jac_triplets, jac, j_slot, j_first);
   dq.setZero(dfdq.nonZeros());
   dv.setZero(dfdv.nonZeros());
   jv.setZero(jac.nonZeros());
-  // each slot of jac in the matrix j: the CSC pattern, or column-major dense
-  target.resize(static_cast<size_t>(jac.nonZeros()));
-  const SparseMatrix& p = pattern.pattern();
-  for (int c = 0; c < jac.outerSize(); ++c)
-    for (SparseMatrix::InnerIterator it(jac, c); it; ++it) {
-      const int r = static_cast<int>(it.row());
-      int t = r + c * 2 * n;
-      if (opt.sparse) {
-        t = SlotOf(p, r, c);
-        RQ_VERIFY(t >= 0, "ida: the Jacobian pattern does not cover the iteration matrix");
-      }
-      target[static_cast<size_t>(&it.value() - jac.valuePtr())] = t;
-    }
+  sundials::MapTargets(opt.sparse, jac, pattern, target);
   refill_ok = true;
 }
 
 void Ida::Impl::Refill(double cj, SUNMatrix j) {
-  SumTriplets(tq, q_slot, q_first, dq);
-  SumTriplets(tv, v_slot, v_first, dv);
+  sundials::SumTriplets(tq, q_slot, q_first, dq);
+  sundials::SumTriplets(tv, v_slot, v_first, dv);
   // Assemble's list of triplets, in its order
   size_t k = 0;
   double* value = jv.data();
@@ -273,8 +210,8 @@ void Ida::Impl::Refill(double cj, SUNMatrix j) {
     ++k;
   };
   const auto block = [&](const SparseMatrix& b, double scale) {
-    const double* bv = b.valuePtr();
-    for (Eigen::Index i = 0; i < b.nonZeros(); ++i) put(scale * bv[i]);
+    for (int c = 0; c < b.outerSize(); ++c)
+      for (SparseMatrix::InnerIterator it(b, c); it; ++it) put(scale * it.value());
   };
   const auto values = [&](const Vector& b, double scale) {
     for (Eigen::Index i = 0; i < b.size(); ++i) put(scale * b[i]);
@@ -289,22 +226,7 @@ void Ida::Impl::Refill(double cj, SUNMatrix j) {
   block(sys->damping(), 1.0);
   values(dv, -1.0);
   block(sys->mass(), cj);
-  // the copy into j: every other entry 0, each of jac's added to 0.0
-  double* data = nullptr;
-  if (opt.sparse) {
-    const SparseMatrix& p = pattern.pattern();
-    const sunindextype nn = 2 * n;
-    sunindextype* col_ptr = SUNSparseMatrix_IndexPointers(j);
-    sunindextype* row_idx = SUNSparseMatrix_IndexValues(j);
-    for (sunindextype c = 0; c <= nn; ++c) col_ptr[c] = p.outerIndexPtr()[c];
-    for (Eigen::Index i = 0; i < p.nonZeros(); ++i) row_idx[i] = p.innerIndexPtr()[i];
-    data = SUNSparseMatrix_Data(j);
-    std::fill(data, data + p.nonZeros(), 0.0);
-  } else {
-    data = SUNDenseMatrix_Data(j);
-    std::fill(data, data + 4 * static_cast<size_t>(n) * n, 0.0);
-  }
-  for (size_t s = 0; s < target.size(); ++s) data[target[s]] = 0.0 + value[s];
+  sundials::WriteValues(opt.sparse, pattern, target, jv, j);
 }
 
 void Ida::Impl::Check(int flag, const char* call) const {

@@ -609,19 +609,8 @@ TEST_P(Conformance, StepsDoNotAllocate) {
       static_cast<long long>(after.steps - before.steps),
       static_cast<long long>(after.jacobian_evals - before.jacobian_evals),
       static_cast<long long>(after.force_evals - before.force_evals));
-  const int64_t jacobians = after.jacobian_evals - before.jacobian_evals;
-  if (count > 0 && m.family == Family::kCvode && jacobians > 0) {
-    // CVODE allocates in its Jacobian evaluation (sundials_cvode.cpp EvalJacobian:
-    // SecondOrderSystem::ForceJacobian assembles dfdq, dfdv from triplets, the 2n x 2n
-    // matrix is assembled by setFromTriplets, M^-1 df/dq by MassSolver::Solve(
-    // SparseMatrix)), the same number at each, and nowhere else in a step: the count is a
-    // multiple of the Jacobians formed. IDA refills its iteration matrix in place
-    // (sundials_ida.cpp Refill) and must not allocate.
-    EXPECT_EQ(count % jacobians, 0) << count << " allocations, " << jacobians << " Jacobians";
-    GTEST_SKIP() << count << " allocations in " << steps << " grid steps, "
-                 << count / jacobians << " per Jacobian evaluation (" << jacobians
-                 << " of them), none elsewhere: the Jacobian assembly is not preallocated yet";
-  }
+  // CVODE and IDA included: their Jacobians are refilled in place once the pattern is set
+  // (sundials_cvode.cpp, sundials_ida.cpp Refill), and SUNDIALS allocates nothing per step
   EXPECT_EQ(count, 0);
 #endif
 }

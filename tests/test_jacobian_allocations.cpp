@@ -1,7 +1,7 @@
 // tests/test_jacobian_allocations.cpp: the coupled Jacobians of Newmark (its Newton
 // matrix: the matrix refilled in place, the symmetry test on its values, LDLT on its
-// analysis) and of IDA (the iteration matrix scattered into the dense or KLU matrix)
-// allocate nothing once their pattern is set up: steps on a coupled nonlinear problem
+// analysis), of IDA (the iteration matrix scattered into the dense or KLU matrix) and of
+// CVODE (the same, for an identity mass matrix) allocate nothing once their pattern is set up: steps on a coupled nonlinear problem
 // whose Jacobian changes at every iteration (so that every Newton iteration refactors)
 // make no heap allocation after a warm-up. malloc is counted in this binary
 // (tests/allocation_counter.h; glibc, not under AddressSanitizer: the tests skip there).
@@ -17,6 +17,7 @@
 #include "core/force_terms.h"
 #include "core/second_order_system.h"
 #include "solvers/newmark.h"
+#include "solvers/sundials_cvode.h"
 #include "solvers/sundials_ida.h"
 
 #include "tests/allocation_counter.h"  // g_count_allocations, g_allocations
@@ -152,6 +153,28 @@ TEST(JacobianAllocations, IdaFormsTheCoupledIterationMatrixWithoutAllocating) {
     IntegratorStats st;
     const long count = CountAllocations(ida, sys, s, 50, 1000, st);
     std::printf("[ allocs   ] ida %-6s %ld allocations in 1000 grid steps (%lld internal, %lld "
+                "Jacobians)\n",
+                sparse ? "KLU" : "dense", count, static_cast<long long>(st.steps),
+                static_cast<long long>(st.jacobian_evals));
+    EXPECT_GT(st.jacobian_evals, 0);
+    EXPECT_EQ(count, 0);
+  }
+#endif
+}
+
+TEST(JacobianAllocations, CvodeFormsTheCoupledJacobianWithoutAllocating) {
+#ifndef RQ_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "malloc is not counted here (AddressSanitizer owns it, or not glibc)";
+#else
+  if (!MallocCounted()) GTEST_SKIP() << "malloc is not interposed";
+  const SecondOrderSystem sys = LinkedModes();
+  for (bool sparse : {false, true}) {
+    SCOPED_TRACE(sparse ? "KLU" : "dense");
+    Cvode cvode(CvodeOptions{.sparse = sparse, .rtol = 1e-9, .atol = 1e-11});
+    State s = Start(1e-3);
+    IntegratorStats st;
+    const long count = CountAllocations(cvode, sys, s, 50, 1000, st);
+    std::printf("[ allocs   ] cvode %-6s %ld allocations in 1000 grid steps (%lld internal, %lld "
                 "Jacobians)\n",
                 sparse ? "KLU" : "dense", count, static_cast<long long>(st.steps),
                 static_cast<long long>(st.jacobian_evals));
