@@ -5,9 +5,13 @@
 // whose Jacobian changes at every iteration (so that every Newton iteration refactors)
 // make no heap allocation after a warm-up. malloc is counted in this binary
 // (tests/allocation_counter.h; glibc, not under AddressSanitizer: the tests skip there).
+// and the in-place pieces of Newmark's Newton matrix give the bits of Eigen's own
+// assembly and factorisation (setFromTriplets, the norms of a - a^T, SimplicialLDLT).
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstring>
+#include <random>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -17,6 +21,7 @@
 #include "core/force_terms.h"
 #include "core/second_order_system.h"
 #include "solvers/newmark.h"
+#include "solvers/newmark_algebra.h"
 #include "solvers/sundials_cvode.h"
 #include "solvers/sundials_ida.h"
 
@@ -110,6 +115,84 @@ long CountAllocations(Integrator& integ, const SecondOrderSystem& sys, State& s,
   counted.iterations -= before.iterations;
   counted.jacobian_evals -= before.jacobian_evals;
   return g_allocations.load();
+}
+
+// random triplets on a fixed random pattern (with duplicates), new values at each call.
+struct RandomTriplets {
+  explicit RandomTriplets(int n, int count, unsigned seed) : rng(seed) {
+    std::uniform_int_distribution<int> idx(0, n - 1);
+    for (int k = 0; k < count; ++k) {
+      const int r = idx(rng), c = idx(rng);
+      rows.push_back(r);
+      cols.push_back(c);
+      rows.push_back(c);  // the mirror entry, for a matrix that can be symmetric
+      cols.push_back(r);
+    }
+  }
+  // symmetric: mirror pairs get the same value
+  Triplets Next(bool symmetric) {
+    std::uniform_real_distribution<double> val(-1.0, 1.0);
+    Triplets t;
+    for (size_t k = 0; k < rows.size(); k += 2) {
+      const double x = val(rng);
+      t.emplace_back(rows[k], cols[k], x);
+      t.emplace_back(rows[k + 1], cols[k + 1], symmetric ? x : val(rng));
+    }
+    return t;
+  }
+  std::mt19937 rng;
+  std::vector<int> rows, cols;
+};
+
+bool SameBits(const double* a, const double* b, Eigen::Index n) {
+  return std::memcmp(a, b, static_cast<size_t>(n) * sizeof(double)) == 0;
+}
+
+TEST(JacobianAllocations, NewtonMatrixRefillHasTheBitsOfSetFromTriplets) {
+  const int n = 40;
+  Vector diag(n);
+  for (int i = 0; i < n; ++i) diag[i] = 10.0 + i;
+  SparseMatrix a_lin(n, n);
+  Triplets lt;
+  for (int i = 0; i < n; ++i) lt.emplace_back(i, i, diag[i]);
+  for (int i = 0; i + 1 < n; ++i) {
+    lt.emplace_back(i, i + 1, -1.0 / 3.0);
+    lt.emplace_back(i + 1, i, -1.0 / 3.0);
+  }
+  a_lin.setFromTriplets(lt.begin(), lt.end());
+  const detail::FormMatrix fm{1.0, 0.1, 0.01, 0.95, 1.0 / 7.0, 0.3};
+  RandomTriplets gq(n, 150, 1), gv(n, 90, 2);
+  detail::NewtonMatrix nm;
+  detail::InPlaceLdlt mine;
+  for (int call = 0; call < 6; ++call) {
+    const bool symmetric = call % 2 == 0;
+    const Triplets tq = gq.Next(symmetric), tv = gv.Next(symmetric);
+    nm.Set(a_lin, fm, tq, tv, call > 0);
+    // the assembly Newmark made before: a_lin's entries, then the scaled triplets
+    Triplets all;
+    for (int j = 0; j < n; ++j)
+      for (SparseMatrix::InnerIterator it(a_lin, j); it; ++it)
+        all.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+    for (const Triplet& e : tq) all.emplace_back(e.row(), e.col(), -fm.w * fm.cq * e.value());
+    for (const Triplet& e : tv) all.emplace_back(e.row(), e.col(), -fm.w * fm.cv * e.value());
+    SparseMatrix ref(n, n);
+    ref.setFromTriplets(all.begin(), all.end());
+    ASSERT_EQ(nm.matrix().nonZeros(), ref.nonZeros());
+    EXPECT_TRUE(SameBits(nm.matrix().valuePtr(), ref.valuePtr(), ref.nonZeros())) << call;
+    EXPECT_EQ(nm.Symmetric(), detail::IsSymmetric(ref)) << call;
+    EXPECT_EQ(nm.Symmetric(), symmetric) << call;
+    if (!symmetric) continue;
+    // LDLT on the analysis of the first call against Eigen's compute
+    Eigen::SimplicialLDLT<SparseMatrix> eigen(ref);
+    if (call == 0) mine.Analyze(nm.matrix());
+    mine.Factorize(nm.matrix());
+    ASSERT_EQ(eigen.info(), mine.info());
+    const Vector d = eigen.vectorD();
+    EXPECT_TRUE(SameBits(d.data(), mine.D().data(), n)) << call;
+    const SparseMatrix le = eigen.matrixL(), lm = mine.matrixL();
+    ASSERT_EQ(le.nonZeros(), lm.nonZeros());
+    EXPECT_TRUE(SameBits(le.valuePtr(), lm.valuePtr(), le.nonZeros())) << call;
+  }
 }
 
 TEST(JacobianAllocations, NewmarkRefactorsTheCoupledNewtonMatrixWithoutAllocating) {
