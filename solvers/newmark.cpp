@@ -132,8 +132,9 @@ void NewmarkOptions::Validate() const {
 //
 // the step is written once over a vector type Vec: double for n_dof == 1 (the scalar
 // fast path, the same algorithm without Eigen's dynamic-size overhead) and Vector with
-// sparse matrices otherwise. neither allocates per step (except SparseLU's solve, used
-// only when an effective matrix is not symmetric).
+// sparse matrices otherwise (solvers/newmark_algebra.h: the Newton matrix refilled and
+// refactored in place). neither allocates per step, except SparseLU's factorize and solve,
+// used only when an effective matrix is not symmetric, and the force terms themselves.
 
 namespace {
 

@@ -176,8 +176,8 @@ void RunJacobianBench(std::ostream& out, bool quick, const AllocationCounter& ac
                   static_cast<long long>(st.steps), static_cast<long long>(st.iterations),
                   static_cast<long long>(st.jacobian_evals),
                   t.allocations >= 0 && st.jacobian_evals > 0
-                      ? (", " + std::to_string(t.allocations / st.jacobian_evals) +
-                         " allocs per Jacobian")
+                      ? (", allocations / Jacobians " +
+                         std::to_string(t.allocations / st.jacobian_evals))
                             .c_str()
                       : "");
     Row(out, me.name, t, static_cast<long>(me.steps), note);
