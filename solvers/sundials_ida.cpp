@@ -3,6 +3,8 @@
 #include <ida/ida.h>
 #include <ida/ida_ls.h>
 
+#include <vector>
+
 #include "solvers/sundials_common.h"
 
 namespace rq {
@@ -45,10 +47,19 @@ struct Ida::Impl {
 
   sundials::MassSolver mass;
 
-  // iteration matrix (3), rebuilt per evaluation
+  // iteration matrix (3): assembled from Eigen matrices when the pattern of the terms'
+  // triplets changes (and for our own differences), otherwise refilled in place (Refill)
   SparseMatrix dfdq, dfdv, jac;
   Triplets jac_triplets;
   sundials::GrowingPattern pattern;
+  // the refill, for the pattern of the triplets ptq, ptv (the rows and columns only): the
+  // triplets' slots in dfdq, dfdv (and whether each is its slot's first), the slot in jac
+  // of each entry of Assemble's list, and each jac slot's place in the SUNMatrix data
+  bool refill_ok = false;
+  Triplets tq, tv, ptq, ptv;
+  std::vector<int> q_slot, v_slot, j_slot, target;
+  std::vector<char> q_first, v_first, j_first;
+  Vector dq, dv, jv;  // the values of dfdq, dfdv, jac
 
   // callback workspace (n), preallocated
   Vector q, v, f, rhs, acc;
@@ -68,6 +79,14 @@ struct Ida::Impl {
   // acc (n) = M^-1 (f - C v - K q) at (t, q, v) (the members q, v).
   void EvalAcceleration(double t);
   void EvalJacobian(double t, double cj, const double* y, SUNMatrix j);
+  // (3) from dfdq, dfdv into j: the triplets of every block, jac, then the copy.
+  void Assemble(double cj, SUNMatrix j);
+  // after Assemble from the terms' triplets tq, tv: the maps of Refill for their pattern.
+  void BuildRefill();
+  // (3) into j for triplets tq, tv of the pattern of the last BuildRefill, with the same
+  // sums in the same order as Assemble (setFromTriplets sums duplicates in list order,
+  // the copies add each value to 0.0): the same bits, and nothing allocated.
+  void Refill(double cj, SUNMatrix j);
 
   // yy = [q; v] from the state, yp = [v; a] consistent with it.
   void LoadState(const State& state);
@@ -124,11 +143,31 @@ void Ida::Impl::EvalAcceleration(double t) {
 void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j) {
   q = Eigen::Map<const Vector>(yd, n);
   v = Eigen::Map<const Vector>(yd + n, n);
-  if (own_differences)
+  if (own_differences) {
     differences.Evaluate(*sys, t, q, v, hist.history(), opt.rtol, opt.atol, dfdq, dfdv,
                          force_evals);
-  else
-    sys->ForceJacobian(t, q, v, hist.history(), dfdq, dfdv);
+    Assemble(cj, j);
+    return;
+  }
+  // SecondOrderSystem::ForceJacobian's triplets, into lists that keep their capacity
+  tq.clear();
+  tv.clear();
+  sys->AddJacobianTriplets(t, q, v, hist.history(), tq, tv);
+  if (refill_ok && sundials::SamePattern(tq, ptq) && sundials::SamePattern(tv, ptv)) {
+    Refill(cj, j);
+    return;
+  }
+  dfdq.resize(n, n);
+  dfdv.resize(n, n);
+  dfdq.setFromTriplets(tq.begin(), tq.end());
+  dfdv.setFromTriplets(tv.begin(), tv.end());
+  Assemble(cj, j);
+  BuildRefill();
+  ptq = tq;
+  ptv = tv;
+}
+
+void Ida::Impl::Assemble(double cj, SUNMatrix j) {
   // (3): [c_j I, -I; K - df/dq, C - df/dv + c_j M], the full diagonal structural
   jac_triplets.clear();
   for (int i = 0; i < n; ++i) {
@@ -144,6 +183,50 @@ void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j)
   jac.resize(2 * n, 2 * n);
   jac.setFromTriplets(jac_triplets.begin(), jac_triplets.end());
   sundials::WriteJacobian(kNames, opt.sparse, jac, j, pattern, ls.get());
+}
+
+void Ida::Impl::BuildRefill() {
+  sundials::MapTriplets(tq, dfdq, q_slot, q_first);
+  sundials::MapTriplets(tv, dfdv, v_slot, v_first);
+  sundials::MapTriplets(jac_triplets, jac, j_slot, j_first);
+  dq.setZero(dfdq.nonZeros());
+  dv.setZero(dfdv.nonZeros());
+  jv.setZero(jac.nonZeros());
+  sundials::MapTargets(opt.sparse, jac, pattern, target);
+  refill_ok = true;
+}
+
+void Ida::Impl::Refill(double cj, SUNMatrix j) {
+  sundials::SumTriplets(tq, q_slot, q_first, dq);
+  sundials::SumTriplets(tv, v_slot, v_first, dv);
+  // Assemble's list of triplets, in its order
+  size_t k = 0;
+  double* value = jv.data();
+  const auto put = [&](double x) {
+    if (j_first[k])
+      value[j_slot[k]] = x;
+    else
+      value[j_slot[k]] += x;
+    ++k;
+  };
+  const auto block = [&](const SparseMatrix& b, double scale) {
+    for (int c = 0; c < b.outerSize(); ++c)
+      for (SparseMatrix::InnerIterator it(b, c); it; ++it) put(scale * it.value());
+  };
+  const auto values = [&](const Vector& b, double scale) {
+    for (Eigen::Index i = 0; i < b.size(); ++i) put(scale * b[i]);
+  };
+  for (int i = 0; i < n; ++i) {
+    put(cj);
+    put(-1.0);
+    put(0.0);
+  }
+  block(sys->stiffness(), 1.0);
+  values(dq, -1.0);
+  block(sys->damping(), 1.0);
+  values(dv, -1.0);
+  block(sys->mass(), cj);
+  sundials::WriteValues(opt.sparse, pattern, target, jv, j);
 }
 
 void Ida::Impl::Check(int flag, const char* call) const {

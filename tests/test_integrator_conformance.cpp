@@ -609,18 +609,8 @@ TEST_P(Conformance, StepsDoNotAllocate) {
       static_cast<long long>(after.steps - before.steps),
       static_cast<long long>(after.jacobian_evals - before.jacobian_evals),
       static_cast<long long>(after.force_evals - before.force_evals));
-  const int64_t jacobians = after.jacobian_evals - before.jacobian_evals;
-  if (count > 0 && !m.fixed_grid() && jacobians > 0) {
-    // CVODE and IDA allocate in their Jacobian evaluation (sundials_cvode.cpp,
-    // sundials_ida.cpp EvalJacobian: SecondOrderSystem::ForceJacobian assembles dfdq,
-    // dfdv from triplets, the 2n x 2n iteration matrix is assembled by setFromTriplets,
-    // CVODE's M^-1 df/dq by MassSolver::Solve(SparseMatrix)), the same number at each,
-    // and nowhere else in a step: the count is a multiple of the Jacobians formed.
-    EXPECT_EQ(count % jacobians, 0) << count << " allocations, " << jacobians << " Jacobians";
-    GTEST_SKIP() << count << " allocations in " << steps << " grid steps, "
-                 << count / jacobians << " per Jacobian evaluation (" << jacobians
-                 << " of them), none elsewhere: the Jacobian assembly is not preallocated yet";
-  }
+  // CVODE and IDA included: their Jacobians are refilled in place once the pattern is set
+  // (sundials_cvode.cpp, sundials_ida.cpp Refill), and SUNDIALS allocates nothing per step
   EXPECT_EQ(count, 0);
 #endif
 }
