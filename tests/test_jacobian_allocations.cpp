@@ -66,7 +66,7 @@ class CubicLink final : public ForceTerm {
 // three modes (1, 2, 3 Hz) linked 0-1 and 1-2 by springs and 1-2 by a damper: dof 1's
 // diagonal entry is the sum of two terms' triplets (a duplicate), dfdq and dfdv are both
 // set, and every Jacobian differs from the last.
-SecondOrderSystem LinkedModes() {
+[[maybe_unused]] SecondOrderSystem LinkedModes() {
   Vector omega(3), zeta(3);
   omega << 2.0 * kPi, 4.0 * kPi, 6.0 * kPi;
   zeta << 0.02, 0.02, 0.02;
@@ -80,14 +80,14 @@ SecondOrderSystem LinkedModes() {
   return s;
 }
 
-State Start(double h) {
+[[maybe_unused]] State Start(double h) {
   State s = MakeState(3, 0.0, h);
   s.q << 0.1, -0.05, 0.08;
   s.v << 0.0, 0.3, -0.2;
   return s;
 }
 
-bool MallocCounted() {
+[[maybe_unused]] bool MallocCounted() {
   auto* probe = new std::vector<int>(100);
   g_allocations = 0;
   g_count_allocations = true;
@@ -101,7 +101,7 @@ bool MallocCounted() {
 }
 
 // allocations in steps k0 .. k0 + steps of integ after the warm-up to k0.
-long CountAllocations(Integrator& integ, const SecondOrderSystem& sys, State& s, int64_t k0,
+[[maybe_unused]] long CountAllocations(Integrator& integ, const SecondOrderSystem& sys, State& s, int64_t k0,
                       int64_t steps, IntegratorStats& counted) {
   integ.Initialize(sys, s);
   integ.AdvanceTo(s, k0);  // the patterns, workspaces and first factorisations set up
