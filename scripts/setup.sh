@@ -17,7 +17,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-packages=(build-essential cmake pkg-config libsundials-dev libeigen3-dev libnlopt-cxx-dev
+packages=(build-essential cmake ninja-build pkg-config libsundials-dev libeigen3-dev libnlopt-cxx-dev
           nlohmann-json3-dev libgtest-dev libcli11-dev libspectra-dev python3 python3-matplotlib
           libopenmpi-dev openmpi-bin)
 missing=()
@@ -36,6 +36,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}" > build.log 2>&1 || { cat build.log; exit 1; }
+# Ninja for a new build folder (it keeps both cores busy to the end); an existing folder keeps
+# the generator it was made with
+generator=()
+if [ ! -f build/CMakeCache.txt ] && command -v ninja > /dev/null; then generator=(-G Ninja); fi
+cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}" > build.log 2>&1 || { cat build.log; exit 1; }
 cmake --build build -j"$jobs" "${targets[@]}" >> build.log 2>&1 || { tail -50 build.log; exit 1; }
 echo "setup: built build/railquake"

@@ -8,6 +8,12 @@ add_executable(railquake_tests ${RAILQUAKE_TEST_SOURCES} allocation_counter.cpp)
 set_source_files_properties(allocation_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(railquake_tests PRIVATE railquake_lib GTest::gtest GTest::gtest_main)
 railquake_unity(railquake_tests)
+# the test program's own code at -O1 in Release (the libraries it tests keep the build's -O3):
+# it is compiled in every CI run and runs for seconds. no -ffast-math anywhere, so the same
+# arithmetic gives the same bits at either level
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(railquake_tests PRIVATE -O1)
+endif()
 add_dependencies(railquake_tests railquake)
 gtest_discover_tests(railquake_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
