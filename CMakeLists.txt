@@ -105,6 +105,9 @@ function(railquake_layer_sources layer out)
   # the one source that includes mpi.h is compiled apart (with MPI's flags), so that the
   # other sources' flags, and their compiler-cache entries, are the same with or without MPI
   list(FILTER srcs EXCLUDE REGEX ".*/studies/batch/mpi_executor\\.cpp$")
+  # the counting malloc is linked into the programs that count (railquake, the tests), not
+  # into the libraries
+  list(FILTER srcs EXCLUDE REGEX ".*/studies/cli/allocation_counter\\.cpp$")
   set(${out} ${srcs} PARENT_SCOPE)
 endfunction()
 
@@ -177,7 +180,10 @@ foreach(layer ${RAILQUAKE_LAYERS})
                         "$<LINK_LIBRARY:WHOLE_ARCHIVE,railquake_${layer}>")
 endforeach()
 
-add_executable(railquake studies/cli/main.cpp)
+# the counting malloc of `railquake bench jacobian` and the tests' allocation counts
+add_library(railquake_allocation_counter OBJECT ${PROJECT_SOURCE_DIR}/studies/cli/allocation_counter.cpp)
+target_include_directories(railquake_allocation_counter PRIVATE ${PROJECT_SOURCE_DIR})
+add_executable(railquake studies/cli/main.cpp $<TARGET_OBJECTS:railquake_allocation_counter>)
 target_link_libraries(railquake PRIVATE railquake_cli)
 
 enable_testing()

@@ -4,8 +4,7 @@
 # one source of a test: ctest -R 'Suite\.' or build/tests/railquake_tests --gtest_filter='Suite.*'
 include(GoogleTest)
 file(GLOB RAILQUAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(railquake_tests ${RAILQUAKE_TEST_SOURCES} allocation_counter.cpp)
-set_source_files_properties(allocation_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+add_executable(railquake_tests ${RAILQUAKE_TEST_SOURCES} $<TARGET_OBJECTS:railquake_allocation_counter>)
 target_link_libraries(railquake_tests PRIVATE railquake_lib GTest::gtest GTest::gtest_main)
 railquake_unity(railquake_tests)
 # the test program's own code at -O1 in Release (the libraries it tests keep the build's -O3):

@@ -45,7 +45,7 @@
 #include "studies/io/integrator_config.h"
 #include "studies/io/json_reader.h"
 
-#include "tests/allocation_counter.h"  // g_count_allocations, g_allocations
+#include "studies/cli/allocation_counter.h"  // g_count_allocations, g_allocations
 
 namespace rq {
 namespace {

@@ -4,7 +4,7 @@
 // CVODE (the same, for an identity mass matrix) allocate nothing once their pattern is set up: steps on a coupled nonlinear problem
 // whose Jacobian changes at every iteration (so that every Newton iteration refactors)
 // make no heap allocation after a warm-up. malloc is counted in this binary
-// (tests/allocation_counter.h; glibc, not under AddressSanitizer: the tests skip there).
+// (studies/cli/allocation_counter.h; glibc, not under AddressSanitizer: the tests skip there).
 // and the in-place pieces of Newmark's Newton matrix give the bits of Eigen's own
 // assembly and factorisation (setFromTriplets, the norms of a - a^T, SimplicialLDLT).
 #include <gtest/gtest.h>
@@ -25,7 +25,7 @@
 #include "solvers/sundials_cvode.h"
 #include "solvers/sundials_ida.h"
 
-#include "tests/allocation_counter.h"  // g_count_allocations, g_allocations
+#include "studies/cli/allocation_counter.h"  // g_count_allocations, g_allocations
 
 namespace rq {
 namespace {

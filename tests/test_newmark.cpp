@@ -19,7 +19,7 @@
 #include "core/types.h"
 #include "solvers/newmark.h"
 
-#include "tests/allocation_counter.h"  // g_count_allocations, g_allocations
+#include "studies/cli/allocation_counter.h"  // g_count_allocations, g_allocations
 
 namespace rq {
 namespace {

@@ -17,7 +17,7 @@
 
 namespace rq {
 
-// the process's heap allocation counter, when the program has one (studies/cli/main.cpp
+// the process's heap allocation counter, when the program has one (studies/cli/allocation_counter.cpp
 // counts malloc, calloc and realloc while *on is set); null members: not counted.
 struct AllocationCounter {
   std::atomic<bool>* on = nullptr;

@@ -413,9 +413,14 @@ void DtWindows(const ScenarioModel& sm, const ScenarioStudy& study, const State&
   }
 }
 
-// the time-step study from the main run's state at t0 (shortly before its first derailment):
-// the state at t0 comes from the scenario's own integrator and step.
-void DtStudy(const nlohmann::json& root, double t0, double T, Results& r, bool quiet) {
+// the time-step study of root from its state at t0 = DtStart(t_derail), shortly before its
+// first derailment, as the scenario's own integrator and step give it. t_derail >= 0: that of
+// the main run (its events); t_derail < 0: found here, so that the study can run beside the
+// batch that makes the main run: the scenario integrated from 0, the wheels read after every
+// step as the run loop reads them (so the first derailment is the main run's event), the state
+// kept at every start the study could take. returns the derailment time (< 0: none by t_end,
+// no windows).
+double DtStudy(const nlohmann::json& root, double t_derail, double T, Results& r, bool quiet) {
   const ScenarioStudy study = ParseScenarioStudy(root, StudyFile());
   ScenarioModel sm = BuildScenario(study, true);
   const coupled::TrainOnStructure& c = sm.coupled;
@@ -423,23 +428,11 @@ void DtStudy(const nlohmann::json& root, double t0, double T, Results& r, bool q
   State s = c.InitialState(0.0, h0);
   std::unique_ptr<Integrator> ex = MakeScenarioIntegrator(study.integrator, c);
   ex->Initialize(*c.system, s);
-  ex->AdvanceTo(s, std::llround(t0 / h0));
-  DtWindows(sm, study, s, T, r, quiet);
-}
-
-// the same study without the main run's result, so that it can run beside the batch that
-// makes it: the scenario integrated from 0 by its own integrator and step, the wheels read
-// after every step as the run loop reads them (so the first derailment is the main run's
-// event), the state kept at every start the study could take; then the windows from
-// DtStart(first derailment). returns that derailment's time (< 0: none by t_end, no windows).
-double DtStudyAtFirstDerailment(const nlohmann::json& root, double T, Results& r) {
-  const ScenarioStudy study = ParseScenarioStudy(root, StudyFile());
-  ScenarioModel sm = BuildScenario(study, true);
-  const coupled::TrainOnStructure& c = sm.coupled;
-  const double h0 = study.integrator.dt_s;
-  State s = c.InitialState(0.0, h0);
-  std::unique_ptr<Integrator> ex = MakeScenarioIntegrator(study.integrator, c);
-  ex->Initialize(*c.system, s);
+  if (t_derail >= 0) {
+    ex->AdvanceTo(s, std::llround(DtStart(t_derail) / h0));
+    DtWindows(sm, study, s, T, r, quiet);
+    return t_derail;
+  }
   std::map<int64_t, State> starts;  // at n = llround(t0 / h0), t0 = 0, 0.01, 0.02, ...
   int next = 0;
   const auto keep = [&](const State& x) {
@@ -464,7 +457,7 @@ double DtStudyAtFirstDerailment(const nlohmann::json& root, double T, Results& r
   if (t_d < 0) return t_d;
   const auto at = starts.find(std::llround(DtStart(t_d) / h0));
   RQ_VERIFY(at != starts.end(), "time-step study: no state kept at t0 = " << DtStart(t_d));
-  DtWindows(sm, study, at->second, T, r, true);
+  DtWindows(sm, study, at->second, T, r, quiet);
   return t_d;
 }
 
@@ -1014,7 +1007,7 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
     side_thread = std::thread([&] {
       try {
         RoundOff(w, side, true);
-        side_t_derail = DtStudyAtFirstDerailment(base, 0.5, side);
+        side_t_derail = DtStudy(base, -1.0, 0.5, side, true);
       } catch (...) {
         side_error = std::current_exception();
       }
@@ -1068,7 +1061,7 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
                     << " s: the study again, from the main run's state\n";
         nlohmann::json j = base;
         if (!r.derailed_main) j["ground_motion"]["sine"]["amplitude_m_s2"] = r.smallest_derailing_amplitude;
-        DtStudy(j, DtStart(t_d), 0.5, r, quiet);
+        DtStudy(j, t_d, 0.5, r, quiet);
       }
     }
     r.roundoff = side.roundoff;

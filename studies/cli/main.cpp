@@ -42,6 +42,7 @@
 #include "studies/study_runner.h"
 #include "verification/bench_jacobian.h"
 #include "verification/bench_sdof.h"
+#include "studies/cli/allocation_counter.h"
 #include "verification/bench_scenario.h"
 #include "verification/bench_train.h"
 #include "verification/bench_viaduct.h"
@@ -50,49 +51,15 @@
 #include "verification/scenario_report.h"
 #include "verification/train_report.h"
 
-// the heap allocation counter of `railquake bench jacobian` (the same interposition as
-// tests/allocation_counter.h): while g_count_allocations is set, every malloc, calloc and
-// realloc of the process is counted (operator new, Eigen and SUNDIALS all allocate through
-// malloc). glibc only, and not under AddressSanitizer, which owns malloc: the bench then
-// prints n/a.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RQ_CLI_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define RQ_CLI_ASAN 1
-#endif
-#if defined(__GLIBC__) && !defined(RQ_CLI_ASAN)
-#define RQ_CLI_COUNT_ALLOCATIONS 1
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t n, size_t size);
-void* __libc_realloc(void* p, size_t size);
-}
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" void* malloc(size_t size) noexcept {
-  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(size_t n, size_t size) noexcept {
-  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, size_t size) noexcept {
-  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_realloc(p, size);
-}
-#endif
+// the heap allocation counter of `railquake bench jacobian`: the counting malloc of
+// studies/cli/allocation_counter.cpp (glibc only, and not under AddressSanitizer, which owns
+// malloc: the bench then prints n/a)
 
 namespace {
 
 // the allocation counter above, when malloc is counted here.
 rq::AllocationCounter Allocations() {
-#ifdef RQ_CLI_COUNT_ALLOCATIONS
+#ifdef RQ_COUNT_ALLOCATIONS
   return {&g_count_allocations, &g_allocations};
 #else
   return {};

@@ -1,7 +1,7 @@
-// tests/allocation_counter.cpp: the counting malloc of tests/allocation_counter.h (glibc,
+// studies/cli/allocation_counter.cpp: the counting malloc of allocation_counter.h (glibc,
 // not under AddressSanitizer): every call is passed to glibc's own allocator and counted
 // while g_count_allocations is set.
-#include "tests/allocation_counter.h"
+#include "studies/cli/allocation_counter.h"
 
 #include <cstddef>
 

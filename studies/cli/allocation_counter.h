@@ -1,9 +1,10 @@
-// tests/allocation_counter.h: counts the process's heap allocations, for the tests that
-// hold a method to zero allocations a step. glibc only, and not under AddressSanitizer
+// studies/cli/allocation_counter.h: counts the process's heap allocations, for the tests that
+// hold a method to zero allocations a step and for `railquake bench jacobian`. glibc only, and not under AddressSanitizer
 // (which owns malloc; RQ_COUNT_ALLOCATIONS is then undefined and such a test skips): every
 // malloc, calloc and realloc is counted while g_count_allocations is set (operator new,
 // Eigen and SUNDIALS all allocate through malloc). The counting malloc itself is defined
-// once, in tests/allocation_counter.cpp (linked into the test program).
+// once, in studies/cli/allocation_counter.cpp, an object library (railquake_allocation_counter)
+// linked into the two programs that count: railquake and the test program.
 #pragma once
 
 #include <atomic>
