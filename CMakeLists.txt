@@ -119,7 +119,10 @@ endfunction()
 # compile error ("redefinition of ... {anonymous}::..."): rename it, or add the file here.
 option(RAILQUAKE_UNITY "Unity build of the libraries and the tests" ON)
 set(RAILQUAKE_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit (0: a whole library in one)")
-set(RAILQUAKE_UNITY_SKIP)
+# the yardstick of `railquake bench sdof` (a hand-written loop) is compiled on its own: in a
+# unity unit its code, and its time, changed with the neighbours a batch gave it (12 to 20
+# ns a step in three builds of the same source)
+set(RAILQUAKE_UNITY_SKIP verification/bench_sdof.cpp)
 if(RAILQUAKE_UNITY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # a class of one source that holds a type of its anonymous namespace: fine in the source,
   # but g++ warns once the source is #included into a unity file
