@@ -445,7 +445,11 @@ double DtStudy(const nlohmann::json& root, double t_derail, double T, Results& r
   double t_d = -1.0;
   for (int64_t n = 1; n <= n_end && t_d < 0; ++n) {
     PollSide();
-    ex->AdvanceTo(s, n);
+    try {
+      ex->AdvanceTo(s, n);
+    } catch (const StepFailure&) {
+      return -1.0;  // the main run fails here too, before any derailment: the caller decides
+    }
     keep(s);
     c.Read(s, rd);
     for (const contact::WheelReading& w : rd)
