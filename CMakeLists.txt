@@ -114,9 +114,9 @@ endfunction()
 # unity build (RAILQUAKE_UNITY, on by default): the sources of a layer are compiled a few at a
 # time in one translation unit, which parses Eigen, nlohmann_json and the standard headers
 # once a batch instead of once a file (docs/build.md: the full build's CPU time with and
-# without). the sources below define file-local names (anonymous namespaces, using-
-# declarations) that clash with a neighbour's and are compiled on their own; a new clash is a
-# compile error ("redefinition of ... {anonymous}::..."): rename it, or add the file here.
+# without). file-local names (anonymous namespaces, using-declarations) must not clash with
+# a neighbour's: a clash is a compile error ("redefinition of ... {anonymous}::..."): rename
+# it (docs/build.md). RAILQUAKE_UNITY_SKIP: the sources compiled on their own.
 option(RAILQUAKE_UNITY "Unity build of the libraries and the tests" ON)
 set(RAILQUAKE_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit (0: a whole library in one)")
 # the yardstick of `railquake bench sdof` (a hand-written loop) is compiled on its own: in a

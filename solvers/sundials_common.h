@@ -346,6 +346,31 @@ class GrowingPattern {
 //   WriteValues(...)         what WriteJacobian writes for jac with the values `values`
 //                            (of jac's slots) on the pattern of the last write: every
 //                            other entry 0, each value added to 0.0.
+//   SlotWriter               replays a triplet list in its order into the slots' values:
+//                            Put(x) for the next triplet (its slot's first assigns, the
+//                            others add), Block(b, scale) for each value of b in order.
+class SlotWriter {
+ public:
+  SlotWriter(Vector& values, const std::vector<int>& slot, const std::vector<char>& first)
+      : value_(values.data()), slot_(slot.data()), first_(first.data()) {}
+  void Put(double x) {
+    if (first_[k_])
+      value_[slot_[k_]] = x;
+    else
+      value_[slot_[k_]] += x;
+    ++k_;
+  }
+  void Block(const SparseMatrix& b, double scale) {
+    for (int c = 0; c < b.outerSize(); ++c)
+      for (SparseMatrix::InnerIterator it(b, c); it; ++it) Put(scale * it.value());
+  }
+
+ private:
+  double* value_;
+  const int* slot_;
+  const char* first_;
+  size_t k_ = 0;
+};
 int SlotOf(const SparseMatrix& m, int r, int c);
 void MapTriplets(const Triplets& t, const SparseMatrix& m, std::vector<int>& slot,
                  std::vector<char>& first);

@@ -187,19 +187,9 @@ void Cvode::Impl::Refill(SUNMatrix j) {
   sundials::SumTriplets(tq, q_slot, q_first, dq);
   sundials::SumTriplets(tv, v_slot, v_first, dv);
   // Assemble's list of triplets, in its order
-  size_t k = 0;
-  double* value = jv.data();
-  const auto put = [&](double x) {
-    if (j_first[k])
-      value[j_slot[k]] = x;
-    else
-      value[j_slot[k]] += x;
-    ++k;
-  };
-  const auto block = [&](const SparseMatrix& b, double scale) {
-    for (int c = 0; c < b.outerSize(); ++c)
-      for (SparseMatrix::InnerIterator it(b, c); it; ++it) put(scale * it.value());
-  };
+  sundials::SlotWriter w(jv, j_slot, j_first);
+  const auto put = [&w](double x) { w.Put(x); };
+  const auto block = [&w](const SparseMatrix& b, double scale) { w.Block(b, scale); };
   // M^-1 d (d = df/dq or df/dv on its pattern): MassSolver::Solve's identity copy, or its
   // diagonal product (each value times inv_diag of its row)
   const auto scaled = [&](const SparseMatrix& d, const Vector& values) {
