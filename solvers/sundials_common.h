@@ -371,6 +371,10 @@ class SlotWriter {
   const char* first_;
   size_t k_ = 0;
 };
+//   RefillMaps               the above for one iteration matrix: Build after an assembly
+//                            from the terms' triplets tq, tv (the matrices dfdq, dfdv and
+//                            jac, from jac_triplets), Begin at each refill: the terms'
+//                            values summed into dq, dv, a writer of jac's values.
 int SlotOf(const SparseMatrix& m, int r, int c);
 void MapTriplets(const Triplets& t, const SparseMatrix& m, std::vector<int>& slot,
                  std::vector<char>& first);
@@ -381,6 +385,31 @@ void MapTargets(bool sparse, const SparseMatrix& jac, const GrowingPattern& patt
                 std::vector<int>& target);
 void WriteValues(bool sparse, const GrowingPattern& pattern, const std::vector<int>& target,
                  const Vector& values, SUNMatrix a);
+
+struct RefillMaps {
+  bool ok = false;  // built, for the pattern of the last Build
+  std::vector<int> q_slot, v_slot, j_slot, target;
+  std::vector<char> q_first, v_first, j_first;
+  Vector dq, dv, jv;  // the values of dfdq, dfdv, jac
+
+  void Build(const Triplets& tq, const SparseMatrix& dfdq, const Triplets& tv,
+             const SparseMatrix& dfdv, const Triplets& jac_triplets, const SparseMatrix& jac,
+             bool sparse, const GrowingPattern& pattern) {
+    MapTriplets(tq, dfdq, q_slot, q_first);
+    MapTriplets(tv, dfdv, v_slot, v_first);
+    MapTriplets(jac_triplets, jac, j_slot, j_first);
+    dq.setZero(dfdq.nonZeros());
+    dv.setZero(dfdv.nonZeros());
+    jv.setZero(jac.nonZeros());
+    MapTargets(sparse, jac, pattern, target);
+    ok = true;
+  }
+  SlotWriter Begin(const Triplets& tq, const Triplets& tv) {
+    SumTriplets(tq, q_slot, q_first, dq);
+    SumTriplets(tv, v_slot, v_first, dv);
+    return SlotWriter(jv, j_slot, j_first);
+  }
+};
 
 // the iteration matrix jac into the linear solver's matrix a: dense, or CSC on the
 // growing pattern, KLU redoing its symbolic analysis when the pattern grew (a contact

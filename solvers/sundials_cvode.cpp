@@ -54,11 +54,8 @@ struct Cvode::Impl {
   Triplets jac_triplets;
   sundials::GrowingPattern pattern;
   // the refill for the pattern of the triplets ptq, ptv (rows and columns): as in IDA
-  bool refill_ok = false;
+  sundials::RefillMaps refill;
   Triplets tq, tv, ptq, ptv;
-  std::vector<int> q_slot, v_slot, j_slot, target;
-  std::vector<char> q_first, v_first, j_first;
-  Vector dq, dv, jv;  // the values of dfdq, dfdv, jac
 
   // callback workspace (n), preallocated
   Vector q, v, f, rhs, acc;
@@ -141,7 +138,7 @@ void Cvode::Impl::EvalJacobian(double t, const double* yd, SUNMatrix j) {
   tv.clear();
   sys->AddJacobianTriplets(t, q, v, hist.history(), tq, tv);
   const bool diagonal_mass = mass.is_identity() || mass.is_diagonal();
-  if (diagonal_mass && refill_ok && sundials::SamePattern(tq, ptq) &&
+  if (diagonal_mass && refill.ok && sundials::SamePattern(tq, ptq) &&
       sundials::SamePattern(tv, ptv)) {
     Refill(j);
     return;
@@ -173,21 +170,13 @@ void Cvode::Impl::Assemble(SUNMatrix j) {
 }
 
 void Cvode::Impl::BuildRefill() {
-  sundials::MapTriplets(tq, dfdq, q_slot, q_first);
-  sundials::MapTriplets(tv, dfdv, v_slot, v_first);
-  sundials::MapTriplets(jac_triplets, jac, j_slot, j_first);
-  dq.setZero(dfdq.nonZeros());
-  dv.setZero(dfdv.nonZeros());
-  jv.setZero(jac.nonZeros());
-  sundials::MapTargets(opt.sparse, jac, pattern, target);
-  refill_ok = true;
+  refill.Build(tq, dfdq, tv, dfdv, jac_triplets, jac, opt.sparse, pattern);
 }
 
 void Cvode::Impl::Refill(SUNMatrix j) {
-  sundials::SumTriplets(tq, q_slot, q_first, dq);
-  sundials::SumTriplets(tv, v_slot, v_first, dv);
   // Assemble's list of triplets, in its order
-  sundials::SlotWriter w(jv, j_slot, j_first);
+  sundials::SlotWriter w = refill.Begin(tq, tv);
+  const Vector &dq = refill.dq, &dv = refill.dv;
   const auto put = [&w](double x) { w.Put(x); };
   const auto block = [&w](const SparseMatrix& b, double scale) { w.Block(b, scale); };
   // M^-1 d (d = df/dq or df/dv on its pattern): MassSolver::Solve's identity copy, or its
@@ -207,7 +196,7 @@ void Cvode::Impl::Refill(SUNMatrix j) {
   block(minv_c, -1.0);
   if (dq.size() > 0) scaled(dfdq, dq);
   if (dv.size() > 0) scaled(dfdv, dv);
-  sundials::WriteValues(opt.sparse, pattern, target, jv, j);
+  sundials::WriteValues(opt.sparse, pattern, refill.target, refill.jv, j);
 }
 
 void Cvode::Impl::Check(int flag, const char* call) const {

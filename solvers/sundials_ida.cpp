@@ -55,11 +55,8 @@ struct Ida::Impl {
   // the refill, for the pattern of the triplets ptq, ptv (the rows and columns only): the
   // triplets' slots in dfdq, dfdv (and whether each is its slot's first), the slot in jac
   // of each entry of Assemble's list, and each jac slot's place in the SUNMatrix data
-  bool refill_ok = false;
+  sundials::RefillMaps refill;
   Triplets tq, tv, ptq, ptv;
-  std::vector<int> q_slot, v_slot, j_slot, target;
-  std::vector<char> q_first, v_first, j_first;
-  Vector dq, dv, jv;  // the values of dfdq, dfdv, jac
 
   // callback workspace (n), preallocated
   Vector q, v, f, rhs, acc;
@@ -153,7 +150,7 @@ void Ida::Impl::EvalJacobian(double t, double cj, const double* yd, SUNMatrix j)
   tq.clear();
   tv.clear();
   sys->AddJacobianTriplets(t, q, v, hist.history(), tq, tv);
-  if (refill_ok && sundials::SamePattern(tq, ptq) && sundials::SamePattern(tv, ptv)) {
+  if (refill.ok && sundials::SamePattern(tq, ptq) && sundials::SamePattern(tv, ptv)) {
     Refill(cj, j);
     return;
   }
@@ -186,21 +183,13 @@ void Ida::Impl::Assemble(double cj, SUNMatrix j) {
 }
 
 void Ida::Impl::BuildRefill() {
-  sundials::MapTriplets(tq, dfdq, q_slot, q_first);
-  sundials::MapTriplets(tv, dfdv, v_slot, v_first);
-  sundials::MapTriplets(jac_triplets, jac, j_slot, j_first);
-  dq.setZero(dfdq.nonZeros());
-  dv.setZero(dfdv.nonZeros());
-  jv.setZero(jac.nonZeros());
-  sundials::MapTargets(opt.sparse, jac, pattern, target);
-  refill_ok = true;
+  refill.Build(tq, dfdq, tv, dfdv, jac_triplets, jac, opt.sparse, pattern);
 }
 
 void Ida::Impl::Refill(double cj, SUNMatrix j) {
-  sundials::SumTriplets(tq, q_slot, q_first, dq);
-  sundials::SumTriplets(tv, v_slot, v_first, dv);
   // Assemble's list of triplets, in its order
-  sundials::SlotWriter w(jv, j_slot, j_first);
+  sundials::SlotWriter w = refill.Begin(tq, tv);
+  const Vector &dq = refill.dq, &dv = refill.dv;
   const auto put = [&w](double x) { w.Put(x); };
   const auto block = [&w](const SparseMatrix& b, double scale) { w.Block(b, scale); };
   const auto values = [&](const Vector& b, double scale) {
@@ -216,7 +205,7 @@ void Ida::Impl::Refill(double cj, SUNMatrix j) {
   block(sys->damping(), 1.0);
   values(dv, -1.0);
   block(sys->mass(), cj);
-  sundials::WriteValues(opt.sparse, pattern, target, jv, j);
+  sundials::WriteValues(opt.sparse, pattern, refill.target, refill.jv, j);
 }
 
 void Ida::Impl::Check(int flag, const char* call) const {
