@@ -282,7 +282,6 @@ TEST(WheelRail, DerailedForceIsContinuousInPosition) {
   // refine h by 100: the change must shrink with h (by ~100; asserted: by 20)
   const double h = 1e-4;
   WheelOutput o;
-  WheelInput in;
   double worst = 0.0, at_dy = 0.0, at_dz = 0.0;
   bool along_y = true;
   auto change = [&](double dy, double dz, double step, bool y) {
