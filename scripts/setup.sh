@@ -17,7 +17,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-packages=(build-essential cmake ninja-build pkg-config libsundials-dev libeigen3-dev libnlopt-cxx-dev
+packages=(build-essential cmake ninja-build pkg-config clang libclang-rt-dev libsundials-dev libeigen3-dev libnlopt-cxx-dev
           nlohmann-json3-dev libgtest-dev libcli11-dev libspectra-dev python3 python3-matplotlib
           libopenmpi-dev openmpi-bin)
 missing=()
@@ -36,6 +36,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
+# the compiler: clang++ unless CXX names another (it builds the tree in well under half of
+# g++'s CPU time, docs/build.md; g++ builds it too: CXX=g++ CC=gcc scripts/setup.sh in a new
+# build folder). an existing build folder keeps the compiler it was made with
+if [ -z "${CXX:-}" ] && command -v clang++ > /dev/null && command -v clang > /dev/null; then
+  export CXX=clang++ CC=clang
+fi
 # Ninja for a new build folder (it keeps both cores busy to the end); an existing folder keeps
 # the generator it was made with
 generator=()

@@ -14,7 +14,13 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 
 phase "build (ASan + UBSan)"
 # Debug keeps Eigen's own bounds checks on; -O1 -g1 is the usual sanitizer setting
-# (fast enough to compile and run, with line numbers in the reports)
+# (fast enough to compile and run, with line numbers in the reports). clang++ unless CXX
+# names another (setup.sh installs it with its sanitizer runtime, libclang-rt-dev): its
+# -fsanitize=undefined also checks float-to-integer overflow, and it builds this folder in
+# about 70% of g++'s CPU time (docs/build.md)
+if [ -z "${CXX:-}" ] && command -v clang++ > /dev/null && command -v clang > /dev/null; then
+  export CXX=clang++ CC=clang
+fi
 generator=()
 if [ ! -f build-asan/CMakeCache.txt ] && command -v ninja > /dev/null; then generator=(-G Ninja); fi
 cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
