@@ -17,7 +17,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-packages=(build-essential cmake ninja-build pkg-config clang libclang-rt-dev libsundials-dev libeigen3-dev libnlopt-cxx-dev
+# clang: the compiler (below); libclang-rt-dev: its sanitizer runtimes (scripts/test.sh);
+# libomp-dev: clang's OpenMP, which SUNDIALS' CMake package asks for (find_dependency(OpenMP))
+packages=(build-essential cmake ninja-build pkg-config clang libclang-rt-dev libomp-dev libsundials-dev libeigen3-dev libnlopt-cxx-dev
           nlohmann-json3-dev libgtest-dev libcli11-dev libspectra-dev python3 python3-matplotlib
           libopenmpi-dev openmpi-bin)
 missing=()
