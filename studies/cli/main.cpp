@@ -34,6 +34,7 @@
 #include "studies/batch/mpi_session.h"
 #include "studies/batch/overrides.h"
 #include "studies/cli/batch_command.h"
+#include "studies/cli/exit_status.h"
 #include "studies/cli/optimize_command.h"
 #include "studies/io/json_reader.h"
 #include "studies/cli/modes_command.h"
@@ -311,38 +312,7 @@ int main(int argc, char** argv) {
   rq::InstallStopHandlers();
   try {
     return Dispatch(c);
-  } catch (const rq::InputError& e) {
-    // a refusal from deep in a model builder may name no file: it gets the command's input
-    // (an option's refusal, "--out ...", names the option instead)
-    const std::string what = e.what();
-    const bool named =
-        input.empty() || what.find(input) != std::string::npos || what.rfind("--", 0) == 0;
-    std::cerr << "railquake: error: " << (named ? "" : input + ": ") << what << "\n";
-    return 2;
-  } catch (const rq::StepFailure& e) {
-    std::cerr << "railquake: step failed: " << e.what() << "\n";
-    return 3;
-  } catch (const rq::Interrupted& e) {
-    std::cerr << "railquake: " << e.what() << ": an unfinished run wrote nothing (an earlier "
-              << "result in its folder is untouched; a batch keeps its finished cases)\n";
-    return 128 + e.signal();
-  } catch (const std::bad_alloc&) {
-    std::cerr << "railquake: error: model too large for memory: "
-              << (input.empty() ? "(no input file)" : input)
-              << " (docs/limits.md: --max-model-dofs, --max-steps)\n";
-    return 2;
-  } catch (const std::filesystem::filesystem_error& e) {
-    // the path is the file's or the folder's that could not be read or written
-    std::cerr << "railquake: error: " << (input.empty() ? "" : input + ": ")
-              << e.path1().string() << ": " << e.code().message() << " (" << e.what() << ")\n";
-    return 2;
-  } catch (const nlohmann::json::exception& e) {
-    // a value read outside a JsonObject (a bug of ours to fix, but the input's fault)
-    std::cerr << "railquake: error: " << (input.empty() ? "" : input + ": ") << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "railquake: internal error: " << e.what() << "\n";
-    return 1;
+  } catch (...) {
+    return rq::ExitStatusFor(std::current_exception(), input, std::cerr);
   }
-  return 0;
 }
