@@ -38,7 +38,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-# the compiler: clang++ unless CXX names another (it builds the tree in well under half of
+# the compiler: clang++ unless CXX names another (it builds the tree in about half of
 # g++'s CPU time, docs/build.md; g++ builds it too: CXX=g++ CC=gcc scripts/setup.sh in a new
 # build folder). an existing build folder keeps the compiler it was made with
 if [ -z "${CXX:-}" ] && command -v clang++ > /dev/null && command -v clang > /dev/null; then

@@ -17,7 +17,7 @@ phase "build (ASan + UBSan)"
 # (fast enough to compile and run, with line numbers in the reports). clang++ unless CXX
 # names another (setup.sh installs it with its sanitizer runtime, libclang-rt-dev): its
 # -fsanitize=undefined also checks float-to-integer overflow, and it builds this folder in
-# about 70% of g++'s CPU time (docs/build.md)
+# about 85% of g++'s CPU time (docs/build.md)
 if [ -z "${CXX:-}" ] && command -v clang++ > /dev/null && command -v clang > /dev/null; then
   export CXX=clang++ CC=clang
 fi
