@@ -64,11 +64,20 @@ run_one() {  # reader exe seeds...
   rm -rf "$dir"
   mkdir -p "$dir/corpus"
   start=$(date +%s.%N)
-  if "$exe" -help=1 2>&1 | grep -q libFuzzer; then
-    # libFuzzer: new inputs go to the first folder (a scratch copy), the seeds stay as they are
+  # (the help text in a variable: `| grep -q` under pipefail fails when grep stops reading
+  # first and the target dies of SIGPIPE, which sent some libFuzzer targets the driver's flags)
+  local help
+  help=$("$exe" -help=1 2>&1 || true)
+  if [[ "$help" == *libFuzzer* ]]; then
+    # libFuzzer: new inputs go to the first folder (a scratch copy), the seed folders stay as
+    # they are; a seed that is a file (libFuzzer takes only folders) is copied into the scratch
+    local seed dirs=()
+    for seed in "$@" "${extra[@]}"; do
+      if [[ -d "$seed" ]]; then dirs+=("$seed"); else cp -- "$seed" "$dir/corpus/"; fi
+    done
     (cd "$dir" && "$exe" -runs="$execs" -max_total_time="$seconds" -timeout="$timeout" \
       -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$dir/" \
-      "$dir/corpus" "$@" "${extra[@]}") > "$log" 2>&1 || status=$?
+      "$dir/corpus" "${dirs[@]}") > "$log" 2>&1 || status=$?
   else
     (cd "$dir" && "$exe" --runs "$execs" --seconds "$seconds" --timeout "$timeout" \
       "${keep[@]}" "$@" "${extra[@]}") > "$log" 2>&1 || status=$?
