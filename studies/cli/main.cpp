@@ -21,18 +21,15 @@
 // 1 anything else.
 #include "railquake_config.h"
 #include <CLI/CLI.hpp>
-#include <atomic>
 #include <cstddef>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
-#include <new>
-#include <nlohmann/json.hpp>
 
 #include "core/verify.h"
 #include "studies/batch/batch_bench.h"
 #include "studies/batch/mpi_session.h"
 #include "studies/batch/overrides.h"
+#include "studies/cli/allocation_counter.h"
 #include "studies/cli/batch_command.h"
 #include "studies/cli/exit_status.h"
 #include "studies/cli/optimize_command.h"
@@ -43,7 +40,6 @@
 #include "studies/study_runner.h"
 #include "verification/bench_jacobian.h"
 #include "verification/bench_sdof.h"
-#include "studies/cli/allocation_counter.h"
 #include "verification/bench_scenario.h"
 #include "verification/bench_train.h"
 #include "verification/bench_viaduct.h"
@@ -52,13 +48,11 @@
 #include "verification/scenario_report.h"
 #include "verification/train_report.h"
 
-// the heap allocation counter of `railquake bench jacobian`: the counting malloc of
-// studies/cli/allocation_counter.cpp (glibc only, and not under AddressSanitizer, which owns
-// malloc: the bench then prints n/a)
-
 namespace {
 
-// the allocation counter above, when malloc is counted here.
+// the heap allocation counter of `railquake bench jacobian`: the counting malloc of
+// studies/cli/allocation_counter.cpp when it is compiled in (glibc only, and not under
+// AddressSanitizer, which owns malloc: the bench then prints n/a)
 rq::AllocationCounter Allocations() {
 #ifdef RQ_COUNT_ALLOCATIONS
   return {&g_count_allocations, &g_allocations};
