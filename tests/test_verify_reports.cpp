@@ -135,11 +135,15 @@ TEST_F(VerifyReportTest, CountNotExercisedAndBaselineEachFail) {
 
 // the seed scenario with no shaking (amplitude 0, the quick entry window): nothing lifts,
 // moves sideways or is amplified, so the window checks have no quantity: they are not
-// exercised and `verify scenario` fails (exit 4) instead of passing 0 against 0
+// exercised and `verify scenario` fails (exit 4) instead of passing 0 against 0. the
+// structure keeps its modes up to 5 Hz (3 of them, not 97 up to 30 Hz): nothing excites
+// it either way, and Newmark's Newton matrix is then small (the test took 109 s of the
+// sanitizer run with all 97)
 TEST_F(VerifyReportTest, ScenarioWithoutShakingIsNotExercised) {
   nlohmann::json s;
   std::ifstream(std::string(RAILQUAKE_SOURCE_DIR) + "/data/studies/paper_scenario.json") >> s;
   s["ground_motion"]["sine"]["amplitude_m_s2"] = 0.0;
+  s["structure"]["reduction"]["fmax_hz"] = 5.0;
   // its files are relative to the scenario's folder: the copy names them absolutely
   const fs::path src = fs::path(RAILQUAKE_SOURCE_DIR) / "data" / "studies";
   s["train"] = (src / s["train"].get<std::string>()).string();

@@ -637,7 +637,12 @@ std::string PaperTable(const Results& r) {
      << SequenceRows(s)
      << "| largest Q/P, largest unloading ratio | not given | " << F(Value(s, "max_Q_over_P")) << ", "
      << F(Value(s, "max_unloading_ratio")) << " |\n\n";
-  if (!r.derailed_main && r.smallest_derailing_amplitude > 0.0) {
+  if (r.quick) {
+    // the window ends before the full run's derailment, and no sweep was run
+    md << "**--quick: the main run is the " << F(s["simulated_s"].get<double>())
+       << " s entry window, not the scenario file's whole run.** Whether and where the car derails "
+          "is the full report's (`railquake verify scenario`).\n\n";
+  } else if (!r.derailed_main && r.smallest_derailing_amplitude > 0.0) {
     md << "**The car does not derail at the seed's amplitude.** The smallest amplitude of the sweep "
           "below at which it does is "
        << F(r.smallest_derailing_amplitude) << " m/s^2; that case in full (runs/derailing/):\n\n"
@@ -931,7 +936,8 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
     h["output"]["vtk_every_s"] = 0.0;
     runs.Add("half", "dt / 2", h, out / "runs" / "exact_half_dt");
   }
-  runs.Add("window_exact", "exact m1, dt 1e-4 s", w, out / "runs" / "window_exact");
+  // quick: the main run is this window (the same file, method and dt): it is not run twice
+  if (!quick) runs.Add("window_exact", "exact m1, dt 1e-4 s", w, out / "runs" / "window_exact");
   {
     nlohmann::json n = w;
     n["integrator"] = {{"method", "newmark"}, {"dt_s", 1e-4}, {"force_rtol", 1e-8}};
@@ -1028,7 +1034,12 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
   if (side_error) std::rethrow_exception(side_error);
 
   r.main = runs.Get("main");
-  r.w_exact = runs.Get("window_exact");
+  if (quick) {
+    r.w_exact = r.main;
+    r.w_exact.what = "exact m1, dt 1e-4 s (the main run)";
+  } else {
+    r.w_exact = runs.Get("window_exact");
+  }
   r.w_newmark = runs.Get("window_newmark");
   if (!quick) {
     r.derailed_main = Derailed(r.main);
