@@ -63,18 +63,6 @@ std::vector<int> DofsOf(const std::array<int, N>& node_indices, int per_node) {
   return d;
 }
 
-double PoissonRatio(const Material& m, const char* kind, int id) {
-  if (m.poisson_ratio) return *m.poisson_ratio;
-  const double nu = m.youngs_modulus_Pa / (2.0 * ShearModulus(m)) - 1.0;
-  if (!(nu > -1.0 && nu < 0.5)) {
-    std::ostringstream os;
-    os << kind << " " << id << ": material " << m.id << " gives nu = E / 2G - 1 = " << nu
-       << ", outside (-1, 0.5)";
-    Fail(os);
-  }
-  return nu;
-}
-
 }  // namespace
 
 int AssembledStructure::Equation(int node_id, int dof) const {

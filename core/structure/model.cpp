@@ -59,4 +59,16 @@ double ShearModulus(const Material& m) {
   throw InputError(os.str());
 }
 
+double PoissonRatio(const Material& m, const char* kind, int id) {
+  if (m.poisson_ratio) return *m.poisson_ratio;
+  const double nu = m.youngs_modulus_Pa / (2.0 * ShearModulus(m)) - 1.0;
+  if (!(nu > -1.0 && nu < 0.5)) {
+    std::ostringstream os;
+    os << kind << " " << id << ": material " << m.id << " gives nu = E / 2G - 1 = " << nu
+       << ", outside (-1, 0.5)";
+    throw InputError(os.str());
+  }
+  return nu;
+}
+
 }  // namespace rq::structure

@@ -224,4 +224,8 @@ struct Model {
 // the material when neither is usable.
 double ShearModulus(const Material& m);
 
+// Poisson's ratio of a material used by element `kind` `id` (a shell, a solid): given, or
+// E / 2G - 1; throws InputError naming both when it is outside (-1, 0.5).
+double PoissonRatio(const Material& m, const char* kind, int id);
+
 }  // namespace rq::structure

@@ -7,7 +7,11 @@
 #include <sstream>
 #include <tuple>
 
+#include "core/structure/beam_element.h"
 #include "core/structure/sections.h"
+#include "core/structure/shell_element.h"
+#include "core/structure/solid_element.h"
+#include "core/structure/truss_element.h"
 #include "core/structure/viaduct.h"
 #include "core/verify.h"
 #include "studies/io/json_reader.h"
@@ -61,6 +65,24 @@ std::array<int, N> FixedNodes(JsonObject& o) {
   std::array<int, N> a{};
   std::copy(v.begin(), v.end(), a.begin());
   return a;
+}
+
+// a core check of one entry, run while reading it: its refusal (which names the element by
+// its id only) then names the file and the entry's JSON path
+template <typename F>
+void AtEntry(const JsonObject& o, F&& check) {
+  try {
+    check();
+  } catch (const InputError& e) {
+    throw InputError(o.Where() + ": " + e.what());
+  }
+}
+
+// ids are unique within a list: the second entry with an id is refused at its own path
+void Unique(JsonObject& o, std::set<int>& ids, int id, const char* list) {
+  if (!ids.insert(id).second)
+    o.Fail("id", std::string("an id no earlier entry of ") + list + " has (" + std::to_string(id) +
+                     " is used twice)");
 }
 
 st::LineFoundation ReadFoundation(JsonObject& o) {
@@ -175,12 +197,14 @@ structure::Model ReadModelFile(const std::string& file) {
                         static_cast<double>(Limits().max_model_dofs), "--max-model-dofs");
   }
   std::set<int> node_ids, material_ids, section_ids;
+  std::map<int, Eigen::Vector3d> xyz;  // node id -> position, for the element checks below
   for (auto& o : top.ObjectArray("nodes", true)) {
     const int id = Id(o);
     const Eigen::Vector3d x = Vec3(o, "xyz_m");
-    m.AddNode(id, x[0], x[1], x[2]);
     o.Finish();
-    node_ids.insert(id);
+    Unique(o, node_ids, id, "/nodes");
+    m.AddNode(id, x[0], x[1], x[2]);
+    xyz[id] = x;
   }
   // a node an element names must be in /nodes: refused here with the element's JSON path
   // (the assembly's own check knows neither the file nor the path)
@@ -201,12 +225,16 @@ structure::Model ReadModelFile(const std::string& file) {
     }
     mat.density_kg_per_m3 = o.NonNegativeNumber("density_kg_per_m3", 0.0);
     o.Finish();
+    Unique(o, material_ids, mat.id, "/materials");
     m.materials.push_back(mat);
-    material_ids.insert(mat.id);
   }
+  const auto material = [&](int id) -> const st::Material& {
+    return *std::find_if(m.materials.begin(), m.materials.end(),
+                         [id](const st::Material& x) { return x.id == id; });
+  };
   for (auto& o : top.ObjectArray("sections", true)) {
     m.sections.push_back(ReadSection(o));
-    section_ids.insert(m.sections.back().id);
+    Unique(o, section_ids, m.sections.back().id, "/sections");
   }
   // an element's material and section must be defined too
   const auto has = [&](JsonObject& o, const std::string& key, int id, const std::set<int>& ids,
@@ -215,20 +243,33 @@ structure::Model ReadModelFile(const std::string& file) {
       o.Fail(key, std::string("the id of an entry of ") + list + " (" + std::to_string(id) +
                       " is not one)");
   };
+  // each list's ids, and the element checks of the core (a zero length, a reference
+  // along the axis, a distorted shell or solid, a material without G or nu) at the entry
+  std::set<int> truss_ids, beam_ids, mass_ids, spring_ids, node_spring_ids, nonlinear_ids,
+      shell_ids, solid_ids, link_ids, line_ids;
   for (auto& o : top.ObjectArray("trusses", false)) {
-    m.trusses.push_back(TwoNodeElement<st::Truss>(o));
+    const st::Truss t = TwoNodeElement<st::Truss>(o);
     o.Finish();
-    defined(o, "nodes", std::vector<int>{m.trusses.back().node_i, m.trusses.back().node_j});
-    has(o, "material", m.trusses.back().material, material_ids, "/materials");
-    has(o, "section", m.trusses.back().section, section_ids, "/sections");
+    Unique(o, truss_ids, t.id, "/trusses");
+    defined(o, "nodes", std::vector<int>{t.node_i, t.node_j});
+    has(o, "material", t.material, material_ids, "/materials");
+    has(o, "section", t.section, section_ids, "/sections");
+    double length = 0.0;
+    AtEntry(o, [&] { st::TrussAxis(t.id, xyz.at(t.node_i), xyz.at(t.node_j), length); });
+    m.trusses.push_back(t);
   }
   for (auto& o : top.ObjectArray("beams", false)) {
     st::Beam b = TwoNodeElement<st::Beam>(o);
     b.reference = Vec3(o, "reference");
     o.Finish();
+    Unique(o, beam_ids, b.id, "/beams");
     defined(o, "nodes", std::vector<int>{b.node_i, b.node_j});
     has(o, "material", b.material, material_ids, "/materials");
     has(o, "section", b.section, section_ids, "/sections");
+    AtEntry(o, [&] {
+      st::BeamAxes(b.id, xyz.at(b.node_i), xyz.at(b.node_j), b.reference);
+      st::ShearModulus(material(b.material));
+    });
     m.beams.push_back(b);
   }
   for (auto& o : top.ObjectArray("masses", false)) {
@@ -238,6 +279,7 @@ structure::Model ReadModelFile(const std::string& file) {
     pm.mass_kg = o.NonNegativeNumber("mass_kg", 0.0);
     if (o.Has("rotary_inertia_kg_m2")) pm.rotary_inertia_kg_m2 = Vec3(o, "rotary_inertia_kg_m2");
     o.Finish();
+    Unique(o, mass_ids, pm.id, "/masses");
     defined(o, "node", std::vector<int>{pm.node});
     m.point_masses.push_back(pm);
   }
@@ -249,6 +291,7 @@ structure::Model ReadModelFile(const std::string& file) {
     sp.stiffness_N_per_m = o.NonNegativeNumber("stiffness_N_per_m", 0.0);
     sp.damping_N_s_per_m = o.NonNegativeNumber("damping_N_s_per_m", 0.0);
     o.Finish();
+    Unique(o, spring_ids, sp.id, "/springs");
     defined(o, "node", std::vector<int>{sp.node});
     m.springs.push_back(sp);
   }
@@ -260,11 +303,14 @@ structure::Model ReadModelFile(const std::string& file) {
     sp.stiffness_N_per_m = o.NonNegativeNumber("stiffness_N_per_m", 0.0);
     sp.damping_N_s_per_m = o.NonNegativeNumber("damping_N_s_per_m", 0.0);
     o.Finish();
+    Unique(o, node_spring_ids, sp.id, "/node_springs");
     defined(o, "nodes", std::vector<int>{sp.node_i, sp.node_j});
+    if (sp.node_i == sp.node_j) o.Fail("nodes", "two different nodes");
     m.node_springs.push_back(sp);
   }
   for (auto& o : top.ObjectArray("nonlinear_springs", false)) {
     m.nonlinear_springs.push_back(ReadNonlinearSpring(o));
+    Unique(o, nonlinear_ids, m.nonlinear_springs.back().id, "/nonlinear_springs");
     defined(o, "node", std::vector<int>{m.nonlinear_springs.back().node_i});
     if (const auto j = m.nonlinear_springs.back().node_j) defined(o, "to_node", std::vector<int>{*j});
   }
@@ -275,8 +321,16 @@ structure::Model ReadModelFile(const std::string& file) {
     e.material = Id(o, "material");
     e.thickness_m = o.PositiveNumber("thickness_m");
     o.Finish();
+    Unique(o, shell_ids, e.id, "/shells");
     defined(o, "nodes", e.nodes);
     has(o, "material", e.material, material_ids, "/materials");
+    AtEntry(o, [&] {
+      const st::Material& mat = material(e.material);
+      std::array<Eigen::Vector3d, 4> x;
+      for (int k = 0; k < 4; ++k) x[k] = xyz.at(e.nodes[k]);
+      st::ShellMatrices(e.id, x, {mat.youngs_modulus_Pa, st::PoissonRatio(mat, "shell", e.id),
+                                  mat.density_kg_per_m3, e.thickness_m}, m.mass_kind);
+    });
     m.shells.push_back(e);
   }
   for (auto& o : top.ObjectArray("solids", false)) {
@@ -285,20 +339,37 @@ structure::Model ReadModelFile(const std::string& file) {
     e.nodes = FixedNodes<8>(o);
     e.material = Id(o, "material");
     o.Finish();
+    Unique(o, solid_ids, e.id, "/solids");
     defined(o, "nodes", e.nodes);
     has(o, "material", e.material, material_ids, "/materials");
+    AtEntry(o, [&] {
+      const st::Material& mat = material(e.material);
+      std::array<Eigen::Vector3d, 8> x;
+      for (int k = 0; k < 8; ++k) x[k] = xyz.at(e.nodes[k]);
+      st::SolidMatrices(e.id, x, {mat.youngs_modulus_Pa, st::PoissonRatio(mat, "solid", e.id),
+                                  mat.density_kg_per_m3}, m.mass_kind);
+    });
     m.solids.push_back(e);
   }
-  for (auto& o : top.ObjectArray("rigid_links", false)) {
+  std::vector<JsonObject> links = top.ObjectArray("rigid_links", false);
+  std::set<int> slaves;
+  for (auto& o : links) {
     st::RigidLink r;
     r.id = Id(o);
     r.master = Id(o, "master");
     r.slave = Id(o, "slave");
     o.Finish();
+    Unique(o, link_ids, r.id, "/rigid_links");
     defined(o, "master", std::vector<int>{r.master});
     defined(o, "slave", std::vector<int>{r.slave});
+    if (r.slave == r.master) o.Fail("slave", "a node other than the master");
+    if (!slaves.insert(r.slave).second) o.Fail("slave", "a node no earlier link has as its slave");
     m.rigid_links.push_back(r);
   }
+  for (std::size_t k = 0; k < links.size(); ++k)
+    if (slaves.count(m.rigid_links[k].master))
+      links[k].Fail("master", "a node that is no link's slave (chains are not supported: link to the "
+                              "chain's first master)");
   for (auto& o : top.ObjectArray("rail_lines", false)) {
     st::RailLine r;
     r.id = Id(o);
@@ -309,6 +380,7 @@ structure::Model ReadModelFile(const std::string& file) {
     if (o.Has("up")) r.up = Vec3(o, "up");
     if (auto f = o.OptionalObject("foundation")) r.foundation = ReadFoundation(*f);
     o.Finish();
+    Unique(o, line_ids, r.id, "/rail_lines");
     defined(o, "nodes", r.nodes);
     has(o, "material", r.material, material_ids, "/materials");
     has(o, "section", r.section, section_ids, "/sections");
@@ -319,6 +391,8 @@ structure::Model ReadModelFile(const std::string& file) {
     g.name = o.String("name");
     g.nodes = NodeIds(o, "nodes", -1, 1);
     o.Finish();
+    for (const st::NodeGroup& other : m.groups)
+      if (other.name == g.name) o.Fail("name", "a name no earlier group has (\"" + g.name + "\" is used twice)");
     defined(o, "nodes", g.nodes);
     m.groups.push_back(g);
   }
