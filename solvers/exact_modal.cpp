@@ -81,6 +81,17 @@ ExactModal::ExactModal(ExactModalOptions options) : opt_(options) {
     }
 }
 
+ModalTransfer ExactModal::TransferOfMode(int i, double h) const {
+  try {
+    return ComputeModalTransfer(c_diag_[i], k_diag_[i], h);
+  } catch (const InputError& e) {  // a step too long for that mode: say which
+    std::ostringstream os;
+    os << "mode " << i + 1 << " of " << n_ << " (omega = " << std::sqrt(std::max(k_diag_[i], 0.0))
+       << " rad/s): " << e.what();
+    throw InputError(os.str());
+  }
+}
+
 void ExactModal::BuildPlan(double length, Plan& plan) const {
   // points where the state is needed: nodes 1..m, or the step end for m = 0
   const int points = std::max(m_, 1);
@@ -89,7 +100,7 @@ void ExactModal::BuildPlan(double length, Plan& plan) const {
   for (int j = 0; j < points; ++j) {
     const double th = (m_ == 0) ? 1.0 : theta_[j + 1];
     for (int i = 0; i < n_; ++i) {
-      const ModalTransfer t = ComputeModalTransfer(c_diag_[i], k_diag_[i], th * length);
+      const ModalTransfer t = TransferOfMode(i, th * length);
       NodeWeights& w = plan.weights[static_cast<size_t>(j) * n_ + i];
       w.ezz = t.ezz;
       w.ezv = t.ezv;
@@ -120,7 +131,7 @@ void ExactModal::Initialize(const SecondOrderSystem& sys, State& state) {
         "K = diag omega^2); reduce the model to its modes first");
   if (!(state.h > 0) || !std::isfinite(state.h)) {
     std::ostringstream os;
-    os << "integrator.dt_s: expected a step > 0, got " << state.h;
+    os << opt_.dt_key << ": expected a step > 0, got " << state.h;
     throw InputError(os.str());
   }
   sys_ = &sys;
@@ -132,6 +143,18 @@ void ExactModal::Initialize(const SecondOrderSystem& sys, State& state) {
   has_history_ = sys.HasHistory();
   c_diag_ = Vector(sys.damping().diagonal());
   k_diag_ = sys.omega_squared();
+  for (int i = 0; i < n_; ++i) {
+    const double omega = std::sqrt(std::max(k_diag_[i], 0.0));
+    const double rho = state.h * (std::fabs(c_diag_[i]) + omega);
+    if (!(rho <= opt_.max_step_rho)) {
+      std::ostringstream os;
+      os << opt_.dt_key << ": a step of " << state.h << " s is too long for mode " << i + 1 << " of " << n_
+         << " (omega = " << omega << " rad/s): h (|c| + omega) = " << rho << " is beyond "
+         << opt_.max_step_rho << ", the most one step of the exact modal transfer crosses; a smaller "
+         << "dt_s, or fewer modes";
+      throw InputError(os.str());
+    }
+  }
   c_off_ = sys.damping();
   for (int k = 0; k < c_off_.outerSize(); ++k)
     for (SparseMatrix::InnerIterator it(c_off_, k); it; ++it)

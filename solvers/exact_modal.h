@@ -49,6 +49,8 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "solvers/grid_point_stamp.h"
@@ -68,6 +70,10 @@ struct ExactModalOptions {
   int max_subdivisions = 10;   // halvings of a step whose iteration fails (0: none)
   int subdivide_after = 25;    // iterations before a step that can still be halved is so
   int aitken_after = 6;        // plain iterations before Aitken relaxation (0: never)
+  // the largest h (|c| + omega) of a mode a step may cross (the caller's cap: the transfer
+  // itself doubles up to 2^200); a longer step is refused at Initialize, naming the mode
+  double max_step_rho = std::numeric_limits<double>::infinity();
+  std::string dt_key = "integrator.dt_s";  // how a refusal of the step names it (a JSON path)
 
   void Validate() const;       // throws InputError
 };
@@ -105,6 +111,8 @@ class ExactModal final : public Integrator {
     std::vector<NodeWeights> weights;
   };
   void BuildPlan(double length, Plan& plan) const;
+  // ComputeModalTransfer of mode i over h; its refusal (h too long for it) names the mode
+  ModalTransfer TransferOfMode(int i, double h) const;
   // iterates one (sub)step of `plan` from `state` at time t_begin: P(0) is p at the
   // start, P(1..m) are guessed (extrapolated when `predict`) and on return hold the
   // converged nodal forces; EndState() then gives the end state. returns iterations;

@@ -92,10 +92,16 @@ modal::Modes SolveStructureModes(const StructureReduction& reduction,
       throw InputError(os.str());
     }
     o.n_modes = reduction.n_modes;
-    return modal::SolveModes(s.stiffness, s.mass, o);
+  } else {
+    o.n_modes = std::min(20, s.size());
   }
-  o.n_modes = std::min(20, s.size());
-  return modal::SolveModesBelow(s.stiffness, s.mass, reduction.fmax_hz, o);
+  // the modal analysis knows neither the file nor the path of the reduction it serves
+  try {
+    if (reduction.kind == StructureReduction::Kind::kModes) return modal::SolveModes(s.stiffness, s.mass, o);
+    return modal::SolveModesBelow(s.stiffness, s.mass, reduction.fmax_hz, o);
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + path + ": " + e.what());
+  }
 }
 
 modal::RayleighCoefficients StructureRayleigh(const StructureDamping& damping,

@@ -112,6 +112,78 @@ TEST_F(ModesCli, BadDofNameIsRefused) {
   ExpectRefused(m, "/supports/0/fixed: expected \"all\" or dof names");
 }
 
+// a second entry with an id of its list is refused at its own path (a duplicate beam id
+// was accepted, a duplicate node id was refused as "node 1 is not defined")
+TEST_F(ModesCli, DuplicateIdsAreRefusedAtTheSecondEntry) {
+  auto m = Column(4);
+  m["beams"][2]["id"] = 1;
+  ExpectRefused(m, "model.json: /beams/2/id: expected an id no earlier entry of /beams has (1 is used twice)");
+  m = Column(4);
+  m["nodes"][3]["id"] = 0;
+  ExpectRefused(m, "model.json: /nodes/3/id: expected an id no earlier entry of /nodes has (0 is used twice)");
+  m = Column(4);
+  m["materials"].push_back(m["materials"][0]);
+  ExpectRefused(m, "model.json: /materials/1/id: expected an id no earlier entry of /materials has");
+}
+
+// the core's element checks run while the entry is read, so their refusals carry its path
+// (they named the element by its id only: "beam 2: zero length")
+TEST_F(ModesCli, ElementChecksNameTheEntry) {
+  auto m = Column(4);
+  m["nodes"][3]["xyz_m"] = m["nodes"][2]["xyz_m"];  // beam 2 joins two nodes at one point
+  ExpectRefused(m, "model.json: /beams/2: beam 2: zero length");
+  m = Column(4);
+  m["beams"][1]["reference"] = {0.0, 0.0, 2.0};  // along the beam's axis
+  ExpectRefused(m, "model.json: /beams/1: beam 1: reference vector");
+  m = Column(4);
+  m["materials"][0].erase("nu");  // a beam needs G: neither G_Pa nor nu
+  ExpectRefused(m, "model.json: /beams/0: material 1: needs a shear modulus");
+  // a shell whose corners lie on one line
+  m = Column(4);
+  for (int k = 0; k < 4; ++k) m["nodes"].push_back({{"id", 100 + k}, {"xyz_m", {1.0 * k, 5.0, 0.0}}});
+  m["shells"] = {{{"id", 7}, {"nodes", {100, 101, 102, 103}}, {"material", 1}, {"thickness_m", 0.01}}};
+  ExpectRefused(m, "model.json: /shells/0: shell 7 is degenerate");
+}
+
+TEST_F(ModesCli, RigidLinkChainsAndSelfLinksAreRefusedWithTheirPath) {
+  auto m = Column(4);
+  m["nodes"].push_back({{"id", 100}, {"xyz_m", {1.0, 0.0, 10.0}}});
+  m["nodes"].push_back({{"id", 101}, {"xyz_m", {2.0, 0.0, 10.0}}});
+  m["rigid_links"] = {{{"id", 0}, {"master", 4}, {"slave", 100}}, {{"id", 1}, {"master", 100}, {"slave", 101}}};
+  ExpectRefused(m, "model.json: /rigid_links/1/master: expected a node that is no link's slave");
+  m["rigid_links"] = {{{"id", 0}, {"master", 4}, {"slave", 4}}};
+  ExpectRefused(m, "model.json: /rigid_links/0/slave: expected a node other than the master");
+  m["rigid_links"] = {{{"id", 0}, {"master", 4}, {"slave", 100}}, {{"id", 1}, {"master", 3}, {"slave", 100}}};
+  ExpectRefused(m, "model.json: /rigid_links/1/slave: expected a node no earlier link has as its slave");
+}
+
+// modes the mass matrix cannot carry are refused (exit 2), not an internal error (exit 1):
+// a column of density 0 has no mass at all, with one point mass it has 3 DOFs of mass
+TEST_F(ModesCli, ModesWithoutMassAreRefused) {
+  auto m = Column(4);
+  m["materials"][0]["density_kg_per_m3"] = 0.0;
+  ExpectRefused(m, "modal analysis: the eigensolver failed");
+  m["masses"] = {{{"id", 0}, {"node", 4}, {"mass_kg", 5000.0}}};
+  ExpectRefused(m, "asked for has no mass");
+}
+
+// a step the exact modal transfer cannot cross for a mode is refused when the run starts,
+// naming the step's JSON path and the mode (it was refused inside the transfer, naming
+// neither). the column's third mode is 229.4 rad/s: 1e4 s * 229.4 rad/s > 1e6
+TEST_F(ModesCli, ExactStepTooLongForAModeNamesTheModeAndThePath) {
+  nlohmann::json s;
+  std::ifstream(std::string(RAILQUAKE_SOURCE_DIR) + "/data/studies/column_sine.json") >> s;
+  s["model"] = std::string(RAILQUAKE_SOURCE_DIR) + "/data/structures/column.json";
+  s["integrator"]["dt_s"] = 1e4;
+  s["t_end_s"] = 2e4;
+  s["output"]["every_s"] = 1e4;
+  const std::string study = ScratchDirTest::Write("study.json", s.dump(1));
+  const CliResult r = RunCli({"run", study, "--out", (dir_ / "out").string()});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("study.json: /integrator/dt_s: a step of 10000 s is too long for mode 3 of 6"),
+            std::string::npos) << r.output;
+}
+
 TEST_F(ModesCli, UnsupportedStructureIsRefusedBeforeTheEigenSolve) {
   auto m = Column(4);
   m.erase("supports");

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <new>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/verify.h"
 
@@ -107,7 +109,14 @@ Modes Finish(const Vector& lambda, const Matrix& vectors, const SparseMatrix& m,
     for (int j = 0; j < i; ++j) v -= m_shapes.col(j).dot(v) * out.shapes.col(j);
     Vector mv = m * v;
     const double norm2 = v.dot(mv);
-    RQ_VERIFY(norm2 > 0.0, "mode " << i << " has phi^T M phi = " << norm2);
+    if (!(norm2 > 0.0)) {
+      // reachable by input: a structure with mass on fewer DOFs than the modes asked for
+      std::ostringstream os;
+      os << "modal analysis: mode " << i + 1 << " of the " << n_modes << " asked for has no mass (phi^T M phi = "
+         << norm2 << "): the mass matrix has fewer DOFs with mass than that (a density of 0, masses "
+         << "on few nodes); ask for fewer modes, or give the structure its mass";
+      throw InputError(os.str());
+    }
     const double scale = 1.0 / std::sqrt(norm2);
     out.shapes.col(i) = v * scale;
     m_shapes.col(i) = mv * scale;
@@ -157,9 +166,24 @@ Modes SolveModes(const SparseMatrix& stiffness, const SparseMatrix& mass,
   BOp bop(mass);
   Spectra::SymGEigsShiftSolver<ShiftInvertLdlt, BOp, Spectra::GEigsMode::ShiftInvert> solver(
       op, bop, nev, ncv, options.shift_rad2_per_s2);
-  solver.init();
-  solver.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance,
-                 Spectra::SortRule::SmallestAlge);
+  try {
+    solver.init();
+    solver.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance,
+                   Spectra::SortRule::SmallestAlge);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Spectra throws when the Lanczos values overflow ("TridiagEigen: eigen decomposition
+    // failed", a modulus of 1e200 Pa) or vanish ("initial residual vector cannot be zero",
+    // no mass at all): reachable by input, so a refusal, not a crash
+    std::ostringstream os;
+    os << "modal analysis: the eigensolver failed (" << e.what() << "): the stiffness and mass "
+       << "span a range it cannot handle (a modulus, spring or mass far beyond any structure's, "
+       << "or no mass at all)";
+    throw InputError(os.str());
+  }
   if (solver.info() != Spectra::CompInfo::Successful) {
     std::ostringstream os;
     os << "modal analysis: shift-invert Lanczos did not converge to " << nev << " modes in "

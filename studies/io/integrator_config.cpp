@@ -1,5 +1,7 @@
 #include "studies/io/integrator_config.h"
 
+#include "studies/io/limits.h"
+
 namespace rq {
 
 bool IntegratorConfig::fixed_grid() const {
@@ -61,6 +63,9 @@ IntegratorConfig ParseIntegratorConfig(JsonObject& obj) {
     if (ait < 0 || ait > 100000) obj.Fail("aitken_after", "an integer from 0 to 100000 (0: never)");
     c.exact.aitken_after = static_cast<int>(ait);
     c.exact.compensated = obj.Bool("compensated", c.exact.compensated);
+    // a mode whose h (|c| + omega) is beyond the cap is refused when the run starts
+    c.exact.max_step_rho = Limits().max_modal_rho;
+    c.exact.dt_key = obj.PathOf("dt_s");
     wrap([&] { c.exact.Validate(); });
   } else if (c.method == "newmark") {
     c.dt_s = obj.PositiveNumber("dt_s");
