@@ -915,6 +915,125 @@ bool Derailed(const Run& x) {
   return x.summary.contains("derailed_wheels") && !x.summary["derailed_wheels"].empty();
 }
 
+// the full report's runs beyond the main one, the window's and dt / 2: IDA on the window,
+// the amplitude sweep, the sensitivity variants and the rigid-track frequency scan
+struct FullRuns {
+  std::vector<std::string> variants;  // the sensitivity runs' names
+  std::vector<double> scan;           // the rigid-track frequencies, Hz
+};
+
+FullRuns AddFullRuns(const nlohmann::json& base, const nlohmann::json& w, const fs::path& out,
+                     VariantBatch& runs) {
+  FullRuns full;
+  nlohmann::json i = w;
+  i["integrator"] = {{"method", "ida"}, {"rtol", 1e-6}, {"atol", 1e-9}};
+  runs.Add("window_ida", "IDA, rtol 1e-6, atol 1e-9", i, out / "runs" / "window_ida");
+  // every amplitude from 4 to 10 m/s^2: each derailing run must complete
+  for (int a = 4; a <= 10; ++a) {
+    nlohmann::json j = base;
+    j["output"]["vtk_every_s"] = 0.0;
+    j["ground_motion"]["sine"]["amplitude_m_s2"] = a;
+    runs.Add("amplitude_" + std::to_string(a), std::to_string(a) + " m/s^2", j,
+             out / "runs" / ("amplitude_" + std::to_string(a)));
+  }
+  // the car's roll, gravity's overturning term, the start position, the input's taper
+  const fs::path cars = out / "runs" / "cars";
+  const auto anti_roll = [&](double factor) {
+    return CarVariant(cars, "anti_roll_x" + F(factor), [factor](nlohmann::json& c) {
+      for (auto& car : c["cars"])
+        car["secondary"]["anti_roll_N_m_per_rad"] =
+            factor * car["secondary"]["anti_roll_N_m_per_rad"].get<double>();
+    });
+  };
+  const std::string no_gravity =
+      CarVariant(cars, "no_gravity_overturning", [](nlohmann::json& c) { c["gravity_overturning"] = false; });
+  struct Variant {
+    std::string name, what;
+    std::function<void(nlohmann::json&)> set;
+  };
+  const std::vector<Variant> variants = {
+      {"soft_roll_car", "the soft-roll car (data/trains/shinkansen_car_soft_roll.json)",
+       [](nlohmann::json& j) { j["train"] = kSoftCar; }},
+      {"anti_roll_half", "anti-roll bar x 0.5", [&](nlohmann::json& j) { j["train"] = anti_roll(0.5); }},
+      {"anti_roll_double", "anti-roll bar x 2", [&](nlohmann::json& j) { j["train"] = anti_roll(2.0); }},
+      {"no_gravity_overturning", "without gravity's overturning term",
+       [&](nlohmann::json& j) { j["train"] = no_gravity; }},
+      {"start_plus_4m", "the car starts 4 m (half a span) further ahead",
+       [](nlohmann::json& j) { j["start"]["front_x_m"] = j["start"]["front_x_m"].get<double>() + 4.0; }},
+      {"start_plus_20m", "the car starts 20 m further ahead",
+       [](nlohmann::json& j) { j["start"]["front_x_m"] = j["start"]["front_x_m"].get<double>() + 20.0; }},
+      {"taper_0_5s", "the sine with a 0.5 s cosine taper at each end",
+       [](nlohmann::json& j) { j["ground_motion"]["sine"]["taper_s"] = 0.5; }},
+  };
+  for (const Variant& v : variants) {
+    nlohmann::json j = base;
+    j["output"]["vtk_every_s"] = 0.0;
+    v.set(j);
+    runs.Add(v.name, v.what, j, out / "runs" / v.name);
+    full.variants.push_back(v.name);
+  }
+  // the car alone on rigid track, 0.5 ... 3 Hz at 5.4 m/s^2
+  const nlohmann::json train_base = ReadJsonFile(kTrainStudy);
+  full.scan = {0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0};
+  for (const double f : full.scan) {
+    nlohmann::json j = train_base;
+    auto& sine = j["ground_motion"]["sine"];
+    sine["frequency_hz"] = f;
+    sine["amplitude_m_s2"] = 5.4;
+    const double t_end = sine["start_s"].get<double>() + sine["waves"].get<double>() / f + 1.5;
+    j["t_end_s"] = std::ceil(t_end * 10.0) / 10.0;
+    runs.Add("scan_" + F(f), F(f) + " Hz", j, out / "runs" / ("frequency_" + F(f) + "Hz"), true);
+  }
+  return full;
+}
+
+// the full report's results from the batch and the side studies, and the time-step study
+// on the first derailing run (in this process: it starts from that run's state shortly
+// before the derailment), again when the side study's own run derailed elsewhere
+void CollectFullRuns(VariantBatch& runs, const FullRuns& full, const nlohmann::json& base,
+                     const Results& side, double side_t_derail, bool quiet, Results& r) {
+  r.derailed_main = Derailed(r.main);
+  r.half = runs.Get("half");
+  r.have_half = true;
+  r.w_ida = runs.Get("window_ida");
+  r.have_ida = true;
+  for (int a = 4; a <= 10; ++a) {
+    r.amplitudes.push_back(runs.Get("amplitude_" + std::to_string(a)));
+    if (!r.derailed_main && r.smallest_derailing_amplitude == 0.0 && Derailed(r.amplitudes.back())) {
+      r.smallest_derailing_amplitude = a;
+      r.derailing = r.amplitudes.back();
+    }
+  }
+  for (const std::string& v : full.variants) r.sensitivity.push_back(runs.Get(v));
+  for (const double f : full.scan) {
+    r.scan_hz.push_back(f);
+    r.frequencies.push_back(runs.Get("scan_" + F(f)));
+  }
+  const Run* derailing = r.derailed_main ? &r.main
+                         : r.smallest_derailing_amplitude > 0 ? &r.derailing : nullptr;
+  if (derailing) {
+    const double t_d = FirstDerail(derailing->summary).t_s;
+    if (r.derailed_main && side_t_derail >= 0 && DtStart(side_t_derail) == DtStart(t_d)) {
+      r.dt_rows = side.dt_rows;  // from the same state as the main run's at t0
+      r.dt_t0 = side.dt_t0;
+      r.dt_window = side.dt_window;
+    } else {
+      if (!quiet && r.derailed_main)
+        std::cerr << "railquake: verify scenario: the time-step study's own run derailed at "
+                  << side_t_derail << " s, the main run at " << t_d
+                  << " s: the study again, from the main run's state\n";
+      nlohmann::json j = base;
+      if (!r.derailed_main) j["ground_motion"]["sine"]["amplitude_m_s2"] = r.smallest_derailing_amplitude;
+      DtStudy(j, t_d, 0.5, r, quiet);
+    }
+  }
+  r.roundoff = side.roundoff;
+  r.roundoff_t0 = side.roundoff_t0;
+  r.roundoff_window = side.roundoff_window;
+  r.ref_pier_change = side.ref_pier_change;
+  r.ref_wheel_change = side.ref_wheel_change;
+}
+
 }  // namespace
 
 int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const std::string& baseline,
@@ -944,65 +1063,7 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
     runs.Add("window_newmark", "Newmark (average acceleration), dt 1e-4 s", n,
              out / "runs" / "window_newmark");
   }
-  struct Variant { std::string name, what; std::function<void(nlohmann::json&)> set; };
-  std::vector<Variant> variants;
-  std::vector<double> scan;
-  if (!quick) {
-    nlohmann::json i = w;
-    i["integrator"] = {{"method", "ida"}, {"rtol", 1e-6}, {"atol", 1e-9}};
-    runs.Add("window_ida", "IDA, rtol 1e-6, atol 1e-9", i, out / "runs" / "window_ida");
-    // every amplitude from 4 to 10 m/s^2: each derailing run must complete
-    for (int a = 4; a <= 10; ++a) {
-      nlohmann::json j = base;
-      j["output"]["vtk_every_s"] = 0.0;
-      j["ground_motion"]["sine"]["amplitude_m_s2"] = a;
-      runs.Add("amplitude_" + std::to_string(a), std::to_string(a) + " m/s^2", j,
-               out / "runs" / ("amplitude_" + std::to_string(a)));
-    }
-    // the car's roll, gravity's overturning term, the start position, the input's taper
-    const fs::path cars = out / "runs" / "cars";
-    const auto anti_roll = [&](double factor) {
-      return CarVariant(cars, "anti_roll_x" + F(factor), [factor](nlohmann::json& c) {
-        for (auto& car : c["cars"])
-          car["secondary"]["anti_roll_N_m_per_rad"] =
-              factor * car["secondary"]["anti_roll_N_m_per_rad"].get<double>();
-      });
-    };
-    const std::string no_gravity =
-        CarVariant(cars, "no_gravity_overturning", [](nlohmann::json& c) { c["gravity_overturning"] = false; });
-    variants = {
-        {"soft_roll_car", "the soft-roll car (data/trains/shinkansen_car_soft_roll.json)",
-         [](nlohmann::json& j) { j["train"] = kSoftCar; }},
-        {"anti_roll_half", "anti-roll bar x 0.5", [&](nlohmann::json& j) { j["train"] = anti_roll(0.5); }},
-        {"anti_roll_double", "anti-roll bar x 2", [&](nlohmann::json& j) { j["train"] = anti_roll(2.0); }},
-        {"no_gravity_overturning", "without gravity's overturning term",
-         [&](nlohmann::json& j) { j["train"] = no_gravity; }},
-        {"start_plus_4m", "the car starts 4 m (half a span) further ahead",
-         [](nlohmann::json& j) { j["start"]["front_x_m"] = j["start"]["front_x_m"].get<double>() + 4.0; }},
-        {"start_plus_20m", "the car starts 20 m further ahead",
-         [](nlohmann::json& j) { j["start"]["front_x_m"] = j["start"]["front_x_m"].get<double>() + 20.0; }},
-        {"taper_0_5s", "the sine with a 0.5 s cosine taper at each end",
-         [](nlohmann::json& j) { j["ground_motion"]["sine"]["taper_s"] = 0.5; }},
-    };
-    for (const Variant& v : variants) {
-      nlohmann::json j = base;
-      j["output"]["vtk_every_s"] = 0.0;
-      v.set(j);
-      runs.Add(v.name, v.what, j, out / "runs" / v.name);
-    }
-    // the car alone on rigid track, 0.5 ... 3 Hz at 5.4 m/s^2
-    const nlohmann::json train_base = ReadJsonFile(kTrainStudy);
-    scan = {0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0};
-    for (const double f : scan) {
-      nlohmann::json j = train_base;
-      auto& sine = j["ground_motion"]["sine"];
-      sine["frequency_hz"] = f;
-      sine["amplitude_m_s2"] = 5.4;
-      const double t_end = sine["start_s"].get<double>() + sine["waves"].get<double>() / f + 1.5;
-      j["t_end_s"] = std::ceil(t_end * 10.0) / 10.0;
-      runs.Add("scan_" + F(f), F(f) + " Hz", j, out / "runs" / ("frequency_" + F(f) + "Hz"), true);
-    }
-  }
+  const FullRuns full = quick ? FullRuns{} : AddFullRuns(base, w, out, runs);
   // the round-off study and the time-step study (which finds the first derailment itself)
   // need no run of the batch: they run beside it, in a thread of this process
   Results side;
@@ -1041,50 +1102,7 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
     r.w_exact = runs.Get("window_exact");
   }
   r.w_newmark = runs.Get("window_newmark");
-  if (!quick) {
-    r.derailed_main = Derailed(r.main);
-    r.half = runs.Get("half");
-    r.have_half = true;
-    r.w_ida = runs.Get("window_ida");
-    r.have_ida = true;
-    for (int a = 4; a <= 10; ++a) {
-      r.amplitudes.push_back(runs.Get("amplitude_" + std::to_string(a)));
-      if (!r.derailed_main && r.smallest_derailing_amplitude == 0.0 && Derailed(r.amplitudes.back())) {
-        r.smallest_derailing_amplitude = a;
-        r.derailing = r.amplitudes.back();
-      }
-    }
-    for (const Variant& v : variants) r.sensitivity.push_back(runs.Get(v.name));
-    for (const double f : scan) {
-      r.scan_hz.push_back(f);
-      r.frequencies.push_back(runs.Get("scan_" + F(f)));
-    }
-    // the time-step study on the first derailing run (in this process: it starts from
-    // that run's state shortly before the derailment)
-    const Run* derailing = r.derailed_main ? &r.main
-                           : r.smallest_derailing_amplitude > 0 ? &r.derailing : nullptr;
-    if (derailing) {
-      const double t_d = FirstDerail(derailing->summary).t_s;
-      if (r.derailed_main && side_t_derail >= 0 && DtStart(side_t_derail) == DtStart(t_d)) {
-        r.dt_rows = side.dt_rows;  // from the same state as the main run's at t0
-        r.dt_t0 = side.dt_t0;
-        r.dt_window = side.dt_window;
-      } else {
-        if (!quiet && r.derailed_main)
-          std::cerr << "railquake: verify scenario: the time-step study's own run derailed at "
-                    << side_t_derail << " s, the main run at " << t_d
-                    << " s: the study again, from the main run's state\n";
-        nlohmann::json j = base;
-        if (!r.derailed_main) j["ground_motion"]["sine"]["amplitude_m_s2"] = r.smallest_derailing_amplitude;
-        DtStudy(j, t_d, 0.5, r, quiet);
-      }
-    }
-    r.roundoff = side.roundoff;
-    r.roundoff_t0 = side.roundoff_t0;
-    r.roundoff_window = side.roundoff_window;
-    r.ref_pier_change = side.ref_pier_change;
-    r.ref_wheel_change = side.ref_wheel_change;
-  }
+  if (!quick) CollectFullRuns(runs, full, base, side, side_t_derail, quiet, r);
   const CheckSources sources = {{"the coupled scenario against other methods and itself at dt / 2",
                                  [&r] { return MakeChecks(r); }, quick ? kQuickChecks : kFullChecks}};
   const MarkdownSections sections = {
