@@ -145,87 +145,11 @@ RoundoffRun RunRoundoffCase(const SdofProblem& problem, const IntegratorConfig& 
   return run;
 }
 
-int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const std::string& baseline) {
-  OutputStage stage(out_dir);
-  const std::vector<double> dts = quick ? std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5}
-                                        : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5,
-                                                              1e-6, 1e-7, 1e-8};
-  const double horizon = 1.0;
-  // the SUNDIALS solvers cost about a microsecond a step: their fixed-step runs stop
-  // after this many steps (the horizon is then shorter, and says so)
-  const double sundials_max_steps = quick ? 2e4 : 2e5;
-  const std::vector<double> trace_dts = {1e-6, 1e-8};
+namespace {
 
-  nlohmann::json out;
-  const SdofProblem seed_contact = SeedSdofProblem(true);
-  out["problem"] = {{"omega_rad_s", seed_contact.omega_rad_s},
-                    {"damping_ratio", seed_contact.damping_ratio},
-                    {"gravity_N", seed_contact.gravity_N},
-                    {"contact_stiffness_N_per_m", seed_contact.stiffness_N_per_m},
-                    {"gap_m", seed_contact.gap_m},
-                    {"x0_m", seed_contact.x0_m},
-                    {"v0_m_s", seed_contact.v0_m_s}};
-  out["horizon_s"] = horizon;
-  out["sample_every_s"] = 1e-3;
-  out["runs"] = nlohmann::json::array();
-  out["traces"] = nlohmann::json::array();
-  std::vector<RoundoffRun> runs;
-  std::map<std::string, std::string> labels;
-
-  const auto methods = FixedStepMethods();
-  const auto adaptive = AdaptiveMethods();
-  const size_t total = 2 * (dts.size() * methods.size() + adaptive.size());
-  size_t done = 0;
-  Progress progress("verify roundoff", !quiet);
-
-  for (bool contact : {true, false}) {
-    const SdofProblem problem = SeedSdofProblem(contact);
-    auto record = [&](const MethodSpec& spec, IntegratorConfig cfg, RoundoffRunOptions opt,
-                      bool trace_it) {
-      std::vector<std::array<double, 3>> trace;
-      RoundoffRun r = RunRoundoffCase(problem, cfg, spec.family, opt, trace_it ? &trace : nullptr);
-      r.label = spec.label;
-      labels[r.method] = spec.label;
-      if (trace_it) {
-        const std::string file =
-            "trace_" + r.case_name + "_" + r.method + "_" + DtName(cfg.dt_s) + ".csv";
-        FILE* f = std::fopen(stage.File(file).c_str(), "w");
-        if (!f) throw std::runtime_error("cannot write " + stage.File(file).string());
-        std::fprintf(f, "t,x,x_ref\n");
-        for (const auto& row : trace) std::fprintf(f, "%.17g,%.17g,%.17g\n", row[0], row[1], row[2]);
-        std::fclose(f);
-        out["traces"].push_back(
-            {{"case", r.case_name}, {"dt_s", cfg.dt_s}, {"method", r.method}, {"file", file}});
-      }
-      runs.push_back(r);
-      ++done;
-      progress.Update(static_cast<double>(done) / static_cast<double>(total));
-    };
-    for (double dt : dts) {
-      for (const auto& spec : methods) {
-        IntegratorConfig cfg = spec.config;
-        cfg.dt_s = dt;
-        RoundoffRunOptions opt;
-        opt.horizon_s = horizon;
-        if (spec.family == "cvode" || spec.family == "ida")
-          opt.horizon_s = std::min(horizon, sundials_max_steps * dt);
-        opt.sample_every_s = std::min(1e-3, opt.horizon_s / 100.0);
-        opt.sample_every_s = std::max(opt.sample_every_s, dt);
-        bool trace_it = false;
-        for (double tdt : trace_dts)
-          if (dt == tdt && (cfg.Label() == "exact-m1" || cfg.Label() == "newmark-total"))
-            trace_it = true;
-        record(spec, cfg, opt, trace_it);
-      }
-    }
-    for (const auto& spec : adaptive) {
-      RoundoffRunOptions opt;
-      opt.horizon_s = horizon;
-      record(spec, spec.config, opt, false);
-    }
-  }
-  progress.Done();
-
+// every run as summary JSON (roundoff.json's "runs")
+nlohmann::json RunsJson(const std::vector<RoundoffRun>& runs) {
+  nlohmann::json out = nlohmann::json::array();
   for (const auto& r : runs) {
     nlohmann::json j = {{"method", r.method},       {"label", r.label},
                         {"family", r.family},       {"case", r.case_name},
@@ -236,11 +160,14 @@ int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const s
     j["dt_s"] = r.dt_s > 0 ? nlohmann::json(r.dt_s) : nlohmann::json(nullptr);
     j["max_abs_error_m"] = std::isfinite(r.max_abs_error_m) ? nlohmann::json(r.max_abs_error_m)
                                                               : nlohmann::json(nullptr);
-    out["runs"].push_back(j);
+    out.push_back(j);
   }
+  return out;
+}
 
-  // the report in words and tables
-  std::ostringstream md;
+// the report's head and its error tables, a column per dt and a row per method
+void ErrorTables(std::ostream& md, const std::vector<RoundoffRun>& runs, const std::vector<double>& dts,
+                 const std::vector<MethodSpec>& methods, double horizon, double sundials_max_steps) {
   md << "# Round-off study: seed §6.1 (Fig. 7)\n\n"
      << "Unit mass, omega = 2 pi/10 rad/s, damping ratio h = 0.1, gravity force g = 9.8 N, "
         "contact spring K = 5e3 N/m beyond the gap G = 0.03 m, starting at rest. "
@@ -278,8 +205,11 @@ int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const s
            << " over " << r.horizon_s << " s in " << r.steps << " steps.\n";
     md << "\n";
   }
+}
 
-  // what was measured, in words, derived from the numbers above
+// what was measured, in words, derived from the numbers of the tables
+void MeasuredInWords(std::ostream& md, const std::vector<RoundoffRun>& runs,
+                     const std::vector<MethodSpec>& methods) {
   md << "## What was measured\n\n";
   for (const std::string case_name : {"contact", "free"}) {
     for (const auto& spec : methods) {
@@ -327,7 +257,11 @@ int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const s
       md << ".\n";
     }
   }
-  // the acceptance figures of the foundation issue, checked on the numbers above
+}
+
+// the acceptance figures of the foundation issue, checked on the runs
+verification::Checks AcceptanceChecks(const std::vector<RoundoffRun>& runs, const std::vector<double>& dts,
+                                      bool quick) {
   auto worst = [&](const std::string& method, const std::string& case_name, double dt_min,
                    double dt_max, int* count) {
     double w = 0;
@@ -362,20 +296,11 @@ int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const s
     k.exercised = n_contact > 0;
     checks.push_back(k);
   }
-  const int expected_checks = quick ? 2 : 4;
-  int failed = 0;
-  md << "\n## Checks\n\n| check | reference | worst error | limit | |\n|---|---|---|---|---|\n";
-  for (const verification::Check& c : checks) {
-    failed += c.Passed() ? 0 : 1;
-    md << "| " << c.name << " | " << c.reference << " | " << Sci(c.computed) << " m | abs. " << Sci(c.limit)
-       << " | " << (c.Passed() ? "PASS" : c.Exercised() ? "**FAIL**" : "**FAIL (not exercised)**") << " |\n";
-  }
-  const int k_checks = static_cast<int>(checks.size());
-  md << "\nchecks: " << k_checks << " of " << expected_checks
-     << (k_checks == expected_checks ? "" : " **FAIL**") << "; " << k_checks - failed << " of "
-     << k_checks << " pass.\n";
-  const int checks_passed = k_checks - failed;
-  if (k_checks != expected_checks) ++failed;
+  return checks;
+}
+
+// the seed's claims for Newmark at dt 1e-6 and 1e-8 against the runs
+void AgainstThePaper(std::ostream& md, const std::vector<RoundoffRun>& runs, double horizon) {
   double peak_contact = 0, peak_free = 0;
   {
     const SdofReference rc(SeedSdofProblem(true), horizon), rf(SeedSdofProblem(false), horizon);
@@ -418,8 +343,10 @@ int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const s
   }
   md << "\n"
      << "![Fig. 7](fig7_displacement.png)\n\n![error vs dt](error_vs_dt.png)\n";
+}
 
-  // every run's error is a figure (README's table), diffed against the baseline
+// every run's error is a figure, diffed against the baseline
+verification::Figures RoundoffFigures(const std::vector<RoundoffRun>& runs) {
   verification::Figures figures;
   for (const auto& r : runs) {
     const std::string run =
@@ -427,6 +354,124 @@ int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const s
     figures.push_back({run + ": max error", r.ok ? r.max_abs_error_m : std::nan(""), "m"});
     figures.push_back({run + ": completed", r.ok ? 1.0 : 0.0, "-"});
   }
+  return figures;
+}
+
+// every case of the study: each fixed-step method at each dt and each adaptive one, with
+// and without the contact; the exact m1 and Newmark (total) runs at trace_dts also write
+// their trace (a CSV in the stage, listed in `traces`)
+std::vector<RoundoffRun> RunCases(const std::vector<double>& dts, const std::vector<MethodSpec>& methods,
+                                  double horizon, double sundials_max_steps, const std::vector<double>& trace_dts,
+                                  OutputStage& stage, nlohmann::json& traces, bool quiet) {
+  std::vector<RoundoffRun> runs;
+  const auto adaptive = AdaptiveMethods();
+  const size_t total = 2 * (dts.size() * methods.size() + adaptive.size());
+  size_t done = 0;
+  Progress progress("verify roundoff", !quiet);
+
+  for (bool contact : {true, false}) {
+    const SdofProblem problem = SeedSdofProblem(contact);
+    auto record = [&](const MethodSpec& spec, IntegratorConfig cfg, RoundoffRunOptions opt,
+                      bool trace_it) {
+      std::vector<std::array<double, 3>> trace;
+      RoundoffRun r = RunRoundoffCase(problem, cfg, spec.family, opt, trace_it ? &trace : nullptr);
+      r.label = spec.label;
+      if (trace_it) {
+        const std::string file =
+            "trace_" + r.case_name + "_" + r.method + "_" + DtName(cfg.dt_s) + ".csv";
+        FILE* f = std::fopen(stage.File(file).c_str(), "w");
+        if (!f) throw std::runtime_error("cannot write " + stage.File(file).string());
+        std::fprintf(f, "t,x,x_ref\n");
+        for (const auto& row : trace) std::fprintf(f, "%.17g,%.17g,%.17g\n", row[0], row[1], row[2]);
+        std::fclose(f);
+        traces.push_back(
+            {{"case", r.case_name}, {"dt_s", cfg.dt_s}, {"method", r.method}, {"file", file}});
+      }
+      runs.push_back(r);
+      ++done;
+      progress.Update(static_cast<double>(done) / static_cast<double>(total));
+    };
+    for (double dt : dts) {
+      for (const auto& spec : methods) {
+        IntegratorConfig cfg = spec.config;
+        cfg.dt_s = dt;
+        RoundoffRunOptions opt;
+        opt.horizon_s = horizon;
+        if (spec.family == "cvode" || spec.family == "ida")
+          opt.horizon_s = std::min(horizon, sundials_max_steps * dt);
+        opt.sample_every_s = std::min(1e-3, opt.horizon_s / 100.0);
+        opt.sample_every_s = std::max(opt.sample_every_s, dt);
+        bool trace_it = false;
+        for (double tdt : trace_dts)
+          if (dt == tdt && (cfg.Label() == "exact-m1" || cfg.Label() == "newmark-total"))
+            trace_it = true;
+        record(spec, cfg, opt, trace_it);
+      }
+    }
+    for (const auto& spec : adaptive) {
+      RoundoffRunOptions opt;
+      opt.horizon_s = horizon;
+      record(spec, spec.config, opt, false);
+    }
+  }
+  progress.Done();
+  return runs;
+}
+
+}  // namespace
+
+int RunRoundoffStudy(const std::string& out_dir, bool quick, bool quiet, const std::string& baseline) {
+  OutputStage stage(out_dir);
+  const std::vector<double> dts = quick ? std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5}
+                                        : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5,
+                                                              1e-6, 1e-7, 1e-8};
+  const double horizon = 1.0;
+  // the SUNDIALS solvers cost about a microsecond a step: their fixed-step runs stop
+  // after this many steps (the horizon is then shorter, and says so)
+  const double sundials_max_steps = quick ? 2e4 : 2e5;
+  const std::vector<double> trace_dts = {1e-6, 1e-8};
+
+  nlohmann::json out;
+  const SdofProblem seed_contact = SeedSdofProblem(true);
+  out["problem"] = {{"omega_rad_s", seed_contact.omega_rad_s},
+                    {"damping_ratio", seed_contact.damping_ratio},
+                    {"gravity_N", seed_contact.gravity_N},
+                    {"contact_stiffness_N_per_m", seed_contact.stiffness_N_per_m},
+                    {"gap_m", seed_contact.gap_m},
+                    {"x0_m", seed_contact.x0_m},
+                    {"v0_m_s", seed_contact.v0_m_s}};
+  out["horizon_s"] = horizon;
+  out["sample_every_s"] = 1e-3;
+  out["traces"] = nlohmann::json::array();
+  const auto methods = FixedStepMethods();
+  const std::vector<RoundoffRun> runs =
+      RunCases(dts, methods, horizon, sundials_max_steps, trace_dts, stage, out["traces"], quiet);
+
+  out["runs"] = RunsJson(runs);
+
+  // the report in words and tables
+  std::ostringstream md;
+  ErrorTables(md, runs, dts, methods, horizon, sundials_max_steps);
+
+  MeasuredInWords(md, runs, methods);
+  const verification::Checks checks = AcceptanceChecks(runs, dts, quick);
+  const int expected_checks = quick ? 2 : 4;
+  int failed = 0;
+  md << "\n## Checks\n\n| check | reference | worst error | limit | |\n|---|---|---|---|---|\n";
+  for (const verification::Check& c : checks) {
+    failed += c.Passed() ? 0 : 1;
+    md << "| " << c.name << " | " << c.reference << " | " << Sci(c.computed) << " m | abs. " << Sci(c.limit)
+       << " | " << (c.Passed() ? "PASS" : c.Exercised() ? "**FAIL**" : "**FAIL (not exercised)**") << " |\n";
+  }
+  const int k_checks = static_cast<int>(checks.size());
+  md << "\nchecks: " << k_checks << " of " << expected_checks
+     << (k_checks == expected_checks ? "" : " **FAIL**") << "; " << k_checks - failed << " of "
+     << k_checks << " pass.\n";
+  const int checks_passed = k_checks - failed;
+  if (k_checks != expected_checks) ++failed;
+  AgainstThePaper(md, runs, horizon);
+
+  const verification::Figures figures = RoundoffFigures(runs);
   const verification::BaselineDiff diff = verification::DiffBaseline(
       figures, baseline.empty() ? verification::DefaultBaselineFile("roundoff", quick) : baseline);
   md << "\n## The measured figures against their baseline\n\n" << diff.Markdown();
