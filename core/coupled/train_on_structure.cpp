@@ -170,6 +170,78 @@ void TrainOnStructure::Read(const State& s, std::vector<contact::WheelReading>& 
     (*rails)[w] = rail->Under(w, s.time(), s.q, s.v);
 }
 
+namespace {
+
+// the rails of one block: the left and right rail lines' modal maps, which start at one x
+StructureRails BlockRails(const StructureSide& st, const TrainOnStructureOptions& options) {
+  StructureRails rails;
+  const int li = RailLineIndex(*st.model, options.left_rail_line, "left");
+  const int ri = RailLineIndex(*st.model, options.right_rail_line, "right");
+  const structure::RailLineMap left(*st.model, *st.assembled, st.model->rail_lines[li].id);
+  const structure::RailLineMap right(*st.model, *st.assembled, st.model->rail_lines[ri].id);
+  rails.left = std::make_shared<structure::RailLineModalMap>(left, st.modes.shapes);
+  rails.right = std::make_shared<structure::RailLineModalMap>(right, st.modes.shapes);
+  // both lines start at the same x (the builder's rails run side by side)
+  const double x_left = left.Position(0.0, 0.0, 0.0).x(), x_right = right.Position(0.0, 0.0, 0.0).x();
+  if (std::abs(x_left - x_right) > 1e-6)
+    throw InputError("the left and right rail lines start at different x (" +
+                     std::to_string(x_left) + " and " + std::to_string(x_right) + " m)");
+  rails.x_line0_m = x_left;
+  return rails;
+}
+
+// the modal maps of the structure's nonlinear springs in one block, over n coordinates
+// (BuildModalSpringTerms' projection, its refusals)
+std::vector<DeformationMap> ModalSpringMaps(const StructureSide& st, int n) {
+  const int n_s = st.modes.size();
+  std::vector<DeformationMap> modal;
+  for (const structure::NonlinearSpring& sp : st.model->nonlinear_springs) {
+    const DeformationMap full = structure::SpringDeformationMap(sp, *st.assembled);
+    DeformationMap m;
+    m.size = n;
+    for (int j = 0; j < n_s; ++j) {
+      double w = 0.0;
+      for (size_t k = 0; k < full.index.size(); ++k)
+        w += st.modes.shapes(full.index[k], j) * full.weight[k];
+      if (w != 0.0) {
+        m.index.push_back(j);
+        m.weight.push_back(w);
+      }
+    }
+    if (m.index.empty()) {
+      std::ostringstream os;
+      os << "nonlinear spring " << sp.id
+         << ": no retained structure mode deforms it (phi^T g = 0 for all " << n_s << " modes)";
+      throw InputError(os.str());
+    }
+    modal.push_back(std::move(m));
+  }
+  return modal;
+}
+
+// where the contact's history and each group's springs' history start in the state
+void LocateHistories(const SecondOrderSystem& sys,
+                     const std::vector<std::vector<const ForceTerm*>>& spring_terms, TrainOnStructure& out) {
+  const int groups = static_cast<int>(spring_terms.size());
+  out.contact_history_offset = 0;
+  out.spring_history.assign(groups, {0, 0});
+  int offset = 0;
+  for (const auto& t : sys.force_terms()) {
+    if (t.get() == out.contact.get()) out.contact_history_offset = offset;
+    for (int g = 0; g < groups; ++g)
+      for (const ForceTerm* sp : spring_terms[g])
+        if (sp == t.get()) {
+          if (out.spring_history[g].second == 0) out.spring_history[g].first = offset;
+          RQ_VERIFY(out.spring_history[g].first + out.spring_history[g].second == offset,
+                    "a group's springs' history is not contiguous");
+          out.spring_history[g].second += t->HistorySize();
+        }
+    offset += t->HistorySize();
+  }
+}
+
+}  // namespace
+
 TrainOnStructure BuildTrainOnStructure(train::Train train,
                                        std::shared_ptr<const contact::WheelRail> wheel,
                                        const StructureSide& st,
@@ -193,21 +265,7 @@ TrainOnStructure BuildTrainOnStructure(train::Train train,
   TrainOnStructure out;
   out.ground = options.ground;
   // --- the rails of one block, and the blocks' slots -----------------------------------
-  StructureRails rails;
-  {
-    const int li = RailLineIndex(*st.model, options.left_rail_line, "left");
-    const int ri = RailLineIndex(*st.model, options.right_rail_line, "right");
-    const structure::RailLineMap left(*st.model, *st.assembled, st.model->rail_lines[li].id);
-    const structure::RailLineMap right(*st.model, *st.assembled, st.model->rail_lines[ri].id);
-    rails.left = std::make_shared<structure::RailLineModalMap>(left, st.modes.shapes);
-    rails.right = std::make_shared<structure::RailLineModalMap>(right, st.modes.shapes);
-    // both lines start at the same x (the builder's rails run side by side)
-    const double x_left = left.Position(0.0, 0.0, 0.0).x(), x_right = right.Position(0.0, 0.0, 0.0).x();
-    if (std::abs(x_left - x_right) > 1e-6)
-      throw InputError("the left and right rail lines start at different x (" +
-                       std::to_string(x_left) + " and " + std::to_string(x_right) + " m)");
-    rails.x_line0_m = x_left;
-  }
+  StructureRails rails = BlockRails(st, options);
   rails.contact_z_m = options.contact_z_m;
   rails.transition_m = options.transition_m;
   std::vector<double> x_rel;
@@ -272,29 +330,7 @@ TrainOnStructure BuildTrainOnStructure(train::Train train,
   std::vector<std::vector<const ForceTerm*>> spring_terms(groups);
   out.n_springs = static_cast<int>(st.model->nonlinear_springs.size());
   if (out.n_springs > 0) {
-    // the modal maps of one block (BuildModalSpringTerms' projection, its refusals)
-    std::vector<DeformationMap> modal;
-    for (const structure::NonlinearSpring& sp : st.model->nonlinear_springs) {
-      const DeformationMap full = structure::SpringDeformationMap(sp, *st.assembled);
-      DeformationMap m;
-      m.size = n;
-      for (int j = 0; j < n_s; ++j) {
-        double w = 0.0;
-        for (size_t k = 0; k < full.index.size(); ++k)
-          w += st.modes.shapes(full.index[k], j) * full.weight[k];
-        if (w != 0.0) {
-          m.index.push_back(j);
-          m.weight.push_back(w);
-        }
-      }
-      if (m.index.empty()) {
-        std::ostringstream os;
-        os << "nonlinear spring " << sp.id
-           << ": no retained structure mode deforms it (phi^T g = 0 for all " << n_s << " modes)";
-        throw InputError(os.str());
-      }
-      modal.push_back(std::move(m));
-    }
+    const std::vector<DeformationMap> modal = ModalSpringMaps(st, n);
     for (int g = 0; g < groups; ++g)
       for (size_t e = 0; e < modal.size(); ++e) {
         DeformationMap m = modal[e];
@@ -335,23 +371,7 @@ TrainOnStructure BuildTrainOnStructure(train::Train train,
     for (int k = 0; k < groups; ++k) pattern.segment(n_t + k * n_s, n_s) = block;
     sys->AddForceTerm(std::make_shared<SupportExcitation>(pattern, g.acceleration_m_s2));
   }
-  out.contact_history_offset = 0;
-  out.spring_history.assign(groups, {0, 0});
-  {
-    int offset = 0;
-    for (const auto& t : sys->force_terms()) {
-      if (t.get() == out.contact.get()) out.contact_history_offset = offset;
-      for (int g = 0; g < groups; ++g)
-        for (const ForceTerm* sp : spring_terms[g])
-          if (sp == t.get()) {
-            if (out.spring_history[g].second == 0) out.spring_history[g].first = offset;
-            RQ_VERIFY(out.spring_history[g].first + out.spring_history[g].second == offset,
-                      "a group's springs' history is not contiguous");
-            out.spring_history[g].second += t->HistorySize();
-          }
-      offset += t->HistorySize();
-    }
-  }
+  LocateHistories(*sys, spring_terms, out);
   out.phi_t = tm.modes.shapes;
   out.phi_s = st.modes.shapes;
   out.n_t = n_t;
