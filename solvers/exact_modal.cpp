@@ -404,13 +404,19 @@ int ExactModal::SolveStepN(const Plan& plan, double t_begin, const State& state,
         const double rk = pn[i] - po[i];
         r = std::max(r, std::fabs(rk));
         scale = std::max(scale, std::fabs(pn[i]));
-        not_finite += pn[i] - pn[i];
+        not_finite += rk - rk;  // the old iterate too: a NaN there would vanish from r
         const double d = rk - rp[i];
         num += rp[i] * d;
         den += d * d;
       }
     }
-    if (have_r_prev && den > 0.0) omega = std::clamp(-omega * num / den, 0.02, 2.0);
+    // num and den overflow (to inf / inf = NaN) for forces beyond ~1e154 N: the factor is
+    // then kept (std::clamp passes a NaN through, and a NaN factor would make every later
+    // iterate NaN, which the force terms' sign tests can read as "no contact")
+    if (have_r_prev && den > 0.0) {
+      const double w = -omega * num / den;
+      if (std::isfinite(w)) omega = std::clamp(w, 0.02, 2.0);
+    }
     const bool converged = r <= opt_.force_atol + opt_.force_rtol * scale;
     for (int j = 1; j < N; ++j) {
       const double* pn = p_new_.data() + static_cast<size_t>(j) * n_;

@@ -537,6 +537,28 @@ TEST(ExactModal, AitkenConvergesWhereThePlainIterationDivergesAndSolvesTheStep) 
   EXPECT_GT(s.q[0], G);
 }
 
+// a contact no step can resolve (K = 1e200 N/m per unit mass: the nodal forces reach
+// 1e195 N, and Aitken's num / den overflowed to inf / inf = NaN): the step into it must
+// fail. it was accepted instead, the NaN iterate reading as "no contact" (the gap
+// spring's pen > 0 is false for a NaN), and the mass fell through the contact: x = 1.19 m
+// at 0.5 s against a gap of 0.03 m, status "ok"
+TEST(ExactModal, AContactTooStiffForAnyPieceFailsInsteadOfPassingThrough) {
+  SdofProblem p = SeedSdofProblem(true);
+  for (const double k : {1e16, 1e160, 1e200, 1e300}) {
+    p.stiffness_N_per_m = k;
+    const SecondOrderSystem sys = BuildSdofSystem(p);
+    ExactModal ex;
+    State s = MakeState(1, 0.0, 1e-4);
+    ex.Initialize(sys, s);
+    try {
+      ex.AdvanceTo(s, 5000);
+      ADD_FAILURE() << "K = " << k << ": the run went through, x = " << s.q[0] << " m";
+    } catch (const StepFailure& e) {
+      EXPECT_LT(s.q[0], p.gap_m) << "K = " << k << ": " << e.what();  // left before the contact
+    }
+  }
+}
+
 // the seed's §6.1 oscillator with a contact 2e4 times stiffer (K = 1e8 N/m per unit mass,
 // omega_c = 1e4 rad/s) at h = 1e-3: K h^2 / 6 = 17, so the plain iteration fails in
 // contact; halving the steps there (to h / 8, K L^2 / 6 = 0.26, omega_c L = 1.25) saves it. against the
