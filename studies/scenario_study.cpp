@@ -243,7 +243,7 @@ ScenarioModel BuildScenario(const ScenarioStudy& study, ScenarioInputs in, bool 
   coupled::StructureSide side;
   side.model = &out.model;
   side.assembled = out.assembled.get();
-  side.modes = SolveStructureModes(study.reduction, s, study.source, "/structure/reduction");
+  side.modes = SolveStructureModes(study.reduction, s, study.source, "/structure/reduction", quiet);
   const Vector f_hz = side.modes.frequency_hz();
   out.structure_frequencies_hz.assign(f_hz.data(), f_hz.data() + f_hz.size());
   out.transverse_mass_fraction =

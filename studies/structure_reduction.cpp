@@ -2,6 +2,7 @@
 #include "studies/structure_reduction.h"
 
 #include <algorithm>
+#include <iostream>
 #include <numbers>
 #include <sstream>
 
@@ -80,7 +81,7 @@ StructureDamping ParseStructureDamping(JsonObject& parent, const StructureReduct
 
 modal::Modes SolveStructureModes(const StructureReduction& reduction,
                                  const structure::AssembledStructure& s,
-                                 const std::string& source, const std::string& path) {
+                                 const std::string& source, const std::string& path, bool quiet) {
   RQ_VERIFY(reduction.kind != StructureReduction::Kind::kNone, "no modes for \"reduction\": \"none\"");
   modal::ModalOptions o;
   o.dof_label = [&s](int eq) { return s.DofLabel(eq); };
@@ -94,6 +95,12 @@ modal::Modes SolveStructureModes(const StructureReduction& reduction,
     o.n_modes = reduction.n_modes;
   } else {
     o.n_modes = std::min(20, s.size());
+    if (!quiet)
+      o.on_next_batch = [&reduction](int found, double highest_hz) {
+        std::cerr << "railquake: modes: " << found << " found, the highest at " << highest_hz
+                  << " Hz, below fmax_hz = " << reduction.fmax_hz << ": solving for " << 2 * found
+                  << " ...\n";
+      };
   }
   // the modal analysis knows neither the file nor the path of the reduction it serves
   try {

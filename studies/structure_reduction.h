@@ -55,9 +55,11 @@ StructureDamping ParseStructureDamping(JsonObject& parent, const StructureReduct
 // the modes of a reduction (kModes or kFmax) of the assembled structure s. `path` is the
 // JSON path of the reduction in `source` ("/reduction"), for the InputError of more modes
 // than s has free DOFs.
+// Unless quiet, a kFmax reduction that needs more than one batch of modes says so on
+// stderr, batch by batch.
 modal::Modes SolveStructureModes(const StructureReduction& reduction,
                                  const structure::AssembledStructure& s,
-                                 const std::string& source, const std::string& path);
+                                 const std::string& source, const std::string& path, bool quiet);
 
 // the Rayleigh coefficients of a kRayleigh damping; f1 0 is first_mode_hz. throws InputError
 // "<source>: <path>/rayleigh/f2_hz: expected more than f1 ..." when f2 <= that f1 (`path`:

@@ -134,10 +134,10 @@ struct StructureSystem {
 };
 
 // the system of `study` on the assembled structure s (maps: the channels over its free
-// DOFs); writes summary["reduction"].
+// DOFs); writes summary["reduction"]. quiet: no progress of the modes on stderr.
 StructureSystem BuildStructureSystem(const StructureStudy& study, const st::AssembledStructure& s,
                                      const std::vector<Eigen::SparseVector<double>>& maps,
-                                     const std::string& source, nlohmann::json& summary) {
+                                     const std::string& source, nlohmann::json& summary, bool quiet) {
   const st::Model& model = study.model;
   StructureSystem out;
   const excitation::SineWave sine = study.sine;
@@ -160,7 +160,7 @@ StructureSystem BuildStructureSystem(const StructureStudy& study, const st::Asse
     for (std::size_t k = 0; k < maps.size(); ++k) rows.row(k) = Vector(maps[k]).transpose();
     summary["reduction"] = "none";
   } else {
-    const modal::Modes modes = SolveStructureModes(study.reduction, s, source, "/reduction");
+    const modal::Modes modes = SolveStructureModes(study.reduction, s, source, "/reduction", quiet);
     const modal::Participation part =
         modal::ComputeParticipation(modes, s.mass, s.TranslationInfluence());
     sys = std::make_unique<SecondOrderSystem>(
@@ -236,7 +236,7 @@ nlohmann::json RunStructure(const StructureStudy& study, const std::string& sour
   summary["free_dofs"] = s.size();
   summary["integrator"] = study.integrator.Label();
   summary["nonlinear_springs"] = model.nonlinear_springs.size();
-  const StructureSystem system = BuildStructureSystem(study, s, maps, source, summary);
+  const StructureSystem system = BuildStructureSystem(study, s, maps, source, summary, quiet);
   const std::unique_ptr<SecondOrderSystem>& sys = system.sys;
   const Matrix& rows = system.rows;
   const auto& ug = system.ug;

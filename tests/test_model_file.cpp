@@ -184,6 +184,26 @@ TEST_F(ModesCli, ExactStepTooLongForAModeNamesTheModeAndThePath) {
             std::string::npos) << r.output;
 }
 
+// a reduction to fmax that needs more than the first batch of modes says so, batch by
+// batch (all the modes of a big model took minutes without a word); --quiet keeps it quiet
+TEST_F(ModesCli, ModesBeyondTheFirstBatchShowProgress) {
+  nlohmann::json s;
+  std::ifstream(std::string(RAILQUAKE_SOURCE_DIR) + "/data/studies/column_sine.json") >> s;
+  s["model"] = std::string(RAILQUAKE_SOURCE_DIR) + "/data/structures/column.json";
+  s["reduction"] = {{"fmax_hz", 1e5}};
+  s["damping"] = {{"modal", {{"zeta", 0.05}}}};
+  s["t_end_s"] = 0.01;
+  s["integrator"]["dt_s"] = 1e-5;  // omega dt about 6 for the highest mode: the transfer's doublings
+  s["output"]["every_s"] = 1e-3;
+  const std::string study = ScratchDirTest::Write("study.json", s.dump(1));
+  CliResult r = RunCli({"run", study, "--out", (dir_ / "out").string()});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("railquake: modes: 20 found, the highest at "), std::string::npos) << r.output;
+  r = RunCli({"run", study, "--out", (dir_ / "out_quiet").string(), "--quiet"});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("railquake: modes:"), std::string::npos) << r.output;
+}
+
 TEST_F(ModesCli, UnsupportedStructureIsRefusedBeforeTheEigenSolve) {
   auto m = Column(4);
   m.erase("supports");

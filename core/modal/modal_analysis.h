@@ -31,6 +31,10 @@ struct ModalOptions {
   int lanczos_vectors = 0;    // ncv; 0 = max(2 n_modes + 1, 20), at most n
   // names free equation i in messages ("node 12 uy"); "equation i" when empty.
   std::function<std::string(int)> dof_label;
+  // SolveModesBelow: called before each further batch, with the modes found so far and the
+  // highest of their frequencies (Hz): a long solve (all the modes of a big model) shows
+  // progress
+  std::function<void(int found, double highest_hz)> on_next_batch;
 };
 
 struct Modes {

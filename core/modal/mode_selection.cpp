@@ -32,6 +32,9 @@ Modes SolveModesBelow(const SparseMatrix& stiffness, const SparseMatrix& mass, d
       return modes;
     }
     options.n_modes = std::min(n, 2 * found);
+    if (options.on_next_batch)
+      options.on_next_batch(found, std::sqrt(std::max(0.0, modes.omega_squared[found - 1])) /
+                                       (2.0 * std::numbers::pi));
   }
 }
 
