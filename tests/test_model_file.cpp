@@ -155,6 +155,22 @@ TEST_F(ModesCli, RigidLinkChainsAndSelfLinksAreRefusedWithTheirPath) {
   ExpectRefused(m, "model.json: /rigid_links/0/slave: expected a node other than the master");
   m["rigid_links"] = {{{"id", 0}, {"master", 4}, {"slave", 100}}, {{"id", 1}, {"master", 3}, {"slave", 100}}};
   ExpectRefused(m, "model.json: /rigid_links/1/slave: expected a node no earlier link has as its slave");
+  // a supported slave: refused at the support
+  m["rigid_links"] = {{{"id", 0}, {"master", 4}, {"slave", 100}}};
+  m["supports"].push_back({{"node", 100}, {"fixed", {"ux"}}});
+  ExpectRefused(m, "model.json: /supports/1/node: expected a node that is no rigid link's slave");
+}
+
+// a node spring between nodes apart across its axis, and a rail line with a zero-length
+// element, at their entries (the assembly named them by id: "node spring 0: ...")
+TEST_F(ModesCli, NodeSpringAndRailLineChecksNameTheEntry) {
+  auto m = Column(4);
+  m["nodes"].push_back({{"id", 100}, {"xyz_m", {1.0, 0.0, 10.0}}});
+  m["node_springs"] = {{{"id", 0}, {"nodes", {4, 100}}, {"dof", "uy"}, {"stiffness_N_per_m", 1e6}}};
+  ExpectRefused(m, "model.json: /node_springs/0: node spring 0: nodes 4 and 100 are 1 m apart across its uy axis");
+  m = Column(4);
+  m["rail_lines"] = {{{"id", 3}, {"nodes", {0, 1, 1, 2}}, {"material", 1}, {"section", 1}, {"up", {1.0, 0.0, 0.0}}}};
+  ExpectRefused(m, "model.json: /rail_lines/0: beam 3: zero length");
 }
 
 // modes the mass matrix cannot carry are refused (exit 2), not an internal error (exit 1):

@@ -65,6 +65,26 @@ std::vector<int> DofsOf(const std::array<int, N>& node_indices, int per_node) {
 
 }  // namespace
 
+void CheckNodeSpring(const NodeSpring& g, const Eigen::Vector3d& xi, const Eigen::Vector3d& xj) {
+  if (g.node_i == g.node_j) {
+    std::ostringstream os;
+    os << "node spring " << g.id << ": both ends are node " << g.node_i;
+    Fail(os);
+  }
+  if (g.dof < 3) {
+    Eigen::Vector3d off = xj - xi;
+    off[g.dof] = 0.0;
+    const double scale = std::max(1.0, xi.norm());
+    if (off.norm() > 1e-9 * scale) {
+      std::ostringstream os;
+      os << "node spring " << g.id << ": nodes " << g.node_i << " and " << g.node_j << " are "
+         << off.norm() << " m apart across its " << DofName(g.dof)
+         << " axis; join coincident nodes (reach an offset point with a rigid link)";
+      Fail(os);
+    }
+  }
+}
+
 int AssembledStructure::Equation(int node_id, int dof) const {
   auto it = node_index.find(node_id);
   if (it == node_index.end()) {
@@ -318,23 +338,7 @@ void FullMatrices::AddNodeSprings() {
     const int i = NodeOf("node spring", g.id, g.node_i);
     const int j = NodeOf("node spring", g.id, g.node_j);
     CheckDof("node spring", g.id, g.dof);
-    if (i == j) {
-      std::ostringstream os;
-      os << "node spring " << g.id << ": both ends are node " << g.node_i;
-      Fail(os);
-    }
-    if (g.dof < 3) {
-      Eigen::Vector3d off = model_.nodes[j].x_m - model_.nodes[i].x_m;
-      off[g.dof] = 0.0;
-      const double scale = std::max(1.0, model_.nodes[i].x_m.norm());
-      if (off.norm() > 1e-9 * scale) {
-        std::ostringstream os;
-        os << "node spring " << g.id << ": nodes " << g.node_i << " and " << g.node_j
-           << " are " << off.norm() << " m apart across its " << DofName(g.dof)
-           << " axis; join coincident nodes (reach an offset point with a rigid link)";
-        Fail(os);
-      }
-    }
+    CheckNodeSpring(g, model_.nodes[i].x_m, model_.nodes[j].x_m);
     const std::vector<int> d = {kDofsPerNode * i + g.dof, kDofsPerNode * j + g.dof};
     Eigen::Matrix2d unit;
     unit << 1, -1, -1, 1;

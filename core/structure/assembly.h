@@ -47,4 +47,8 @@ struct AssembledStructure {
 // material or section at fault.
 AssembledStructure Assemble(const Model& model);
 
+// refuses (InputError naming the spring) a node spring whose ends are one node, or whose
+// nodes at xi and xj are apart across its (translational) axis.
+void CheckNodeSpring(const NodeSpring& g, const Eigen::Vector3d& xi, const Eigen::Vector3d& xj);
+
 }  // namespace rq::structure

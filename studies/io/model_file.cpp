@@ -6,10 +6,13 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
+#include "core/structure/assembly.h"
 #include "core/structure/beam_element.h"
 #include "core/structure/sections.h"
 #include "core/structure/shell_element.h"
+#include "core/structure/rail_line.h"
 #include "core/structure/solid_element.h"
 #include "core/structure/truss_element.h"
 #include "core/structure/viaduct.h"
@@ -198,6 +201,7 @@ structure::Model ReadModelFile(const std::string& file) {
   }
   std::set<int> node_ids, material_ids, section_ids;
   std::map<int, Eigen::Vector3d> xyz;  // node id -> position, for the element checks below
+  std::unordered_map<int, int> node_index;  // node id -> its index in m.nodes (rail lines')
   for (auto& o : top.ObjectArray("nodes", true)) {
     const int id = Id(o);
     const Eigen::Vector3d x = Vec3(o, "xyz_m");
@@ -205,6 +209,7 @@ structure::Model ReadModelFile(const std::string& file) {
     Unique(o, node_ids, id, "/nodes");
     m.AddNode(id, x[0], x[1], x[2]);
     xyz[id] = x;
+    node_index[id] = static_cast<int>(m.nodes.size()) - 1;
   }
   // a node an element names must be in /nodes: refused here with the element's JSON path
   // (the assembly's own check knows neither the file nor the path)
@@ -305,7 +310,7 @@ structure::Model ReadModelFile(const std::string& file) {
     o.Finish();
     Unique(o, node_spring_ids, sp.id, "/node_springs");
     defined(o, "nodes", std::vector<int>{sp.node_i, sp.node_j});
-    if (sp.node_i == sp.node_j) o.Fail("nodes", "two different nodes");
+    AtEntry(o, [&] { st::CheckNodeSpring(sp, xyz.at(sp.node_i), xyz.at(sp.node_j)); });
     m.node_springs.push_back(sp);
   }
   for (auto& o : top.ObjectArray("nonlinear_springs", false)) {
@@ -385,6 +390,8 @@ structure::Model ReadModelFile(const std::string& file) {
     has(o, "material", r.material, material_ids, "/materials");
     has(o, "section", r.section, section_ids, "/sections");
     m.rail_lines.push_back(r);
+    // its elements: a zero length, an up vector along the line, a material without G
+    AtEntry(o, [&] { st::LineElements(m, static_cast<int>(m.rail_lines.size()) - 1, node_index); });
   }
   for (auto& o : top.ObjectArray("groups", false)) {
     st::NodeGroup g;
@@ -399,6 +406,8 @@ structure::Model ReadModelFile(const std::string& file) {
   for (auto& o : top.ObjectArray("supports", false)) {
     const int node = Id(o, "node");
     defined(o, "node", std::vector<int>{node});
+    if (slaves.count(node))
+      o.Fail("node", "a node that is no rigid link's slave (support its master instead)");
     if (o.Has("fixed")) {
       // "all" or a list of dof names
       const std::string path = o.PathOf("fixed");
