@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <numbers>
 #include <numeric>
-#include <new>
 #include <sstream>
 #include <stdexcept>
 

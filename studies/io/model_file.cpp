@@ -10,9 +10,9 @@
 
 #include "core/structure/assembly.h"
 #include "core/structure/beam_element.h"
+#include "core/structure/rail_line.h"
 #include "core/structure/sections.h"
 #include "core/structure/shell_element.h"
-#include "core/structure/rail_line.h"
 #include "core/structure/solid_element.h"
 #include "core/structure/truss_element.h"
 #include "core/structure/viaduct.h"
