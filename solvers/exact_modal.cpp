@@ -81,17 +81,6 @@ ExactModal::ExactModal(ExactModalOptions options) : opt_(options) {
     }
 }
 
-ModalTransfer ExactModal::TransferOfMode(int i, double h) const {
-  try {
-    return ComputeModalTransfer(c_diag_[i], k_diag_[i], h);
-  } catch (const InputError& e) {  // a step too long for that mode: say which
-    std::ostringstream os;
-    os << "mode " << i + 1 << " of " << n_ << " (omega = " << std::sqrt(std::max(k_diag_[i], 0.0))
-       << " rad/s): " << e.what();
-    throw InputError(os.str());
-  }
-}
-
 void ExactModal::BuildPlan(double length, Plan& plan) const {
   // points where the state is needed: nodes 1..m, or the step end for m = 0
   const int points = std::max(m_, 1);
@@ -100,7 +89,7 @@ void ExactModal::BuildPlan(double length, Plan& plan) const {
   for (int j = 0; j < points; ++j) {
     const double th = (m_ == 0) ? 1.0 : theta_[j + 1];
     for (int i = 0; i < n_; ++i) {
-      const ModalTransfer t = TransferOfMode(i, th * length);
+      const ModalTransfer t = ComputeModalTransfer(c_diag_[i], k_diag_[i], th * length);
       NodeWeights& w = plan.weights[static_cast<size_t>(j) * n_ + i];
       w.ezz = t.ezz;
       w.ezv = t.ezv;

@@ -49,7 +49,6 @@
 
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -70,9 +69,10 @@ struct ExactModalOptions {
   int max_subdivisions = 10;   // halvings of a step whose iteration fails (0: none)
   int subdivide_after = 25;    // iterations before a step that can still be halved is so
   int aitken_after = 6;        // plain iterations before Aitken relaxation (0: never)
-  // the largest h (|c| + omega) of a mode a step may cross (the caller's cap: the transfer
-  // itself doubles up to 2^200); a longer step is refused at Initialize, naming the mode
-  double max_step_rho = std::numeric_limits<double>::infinity();
+  // the largest h (|c| + omega) of a mode a step may cross; a longer step is refused at
+  // Initialize, naming the mode. the default is just below what ComputeModalTransfer itself
+  // refuses (beyond 2^198 = 4e59: 200 halvings); studies lower it to Limits().max_modal_rho
+  double max_step_rho = 1e59;
   std::string dt_key = "integrator.dt_s";  // how a refusal of the step names it (a JSON path)
 
   void Validate() const;       // throws InputError
@@ -111,8 +111,6 @@ class ExactModal final : public Integrator {
     std::vector<NodeWeights> weights;
   };
   void BuildPlan(double length, Plan& plan) const;
-  // ComputeModalTransfer of mode i over h; its refusal (h too long for it) names the mode
-  ModalTransfer TransferOfMode(int i, double h) const;
   // iterates one (sub)step of `plan` from `state` at time t_begin: P(0) is p at the
   // start, P(1..m) are guessed (extrapolated when `predict`) and on return hold the
   // converged nodal forces; EndState() then gives the end state. returns iterations;

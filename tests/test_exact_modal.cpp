@@ -361,6 +361,23 @@ TEST(ExactModal, RefusesANonModalSystem) {
   }
 }
 
+// a step no modal transfer can cross (omega h = 1e60, beyond its 200 halvings) is refused
+// when the integrator starts, naming the mode, also without a study's lower cap
+TEST(ExactModal, RefusesAStepTooLongForAModeNamingIt) {
+  Vector w2(2);
+  w2 << 1.0, 1e120;  // omega = 1 and 1e60 rad/s
+  SparseMatrix c(2, 2);
+  const SecondOrderSystem sys = SecondOrderSystem::Modal(w2, c);
+  ExactModal ex;
+  State s = MakeState(2, 0.0, 1.0);
+  try {
+    ex.Initialize(sys, s);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("too long for mode 2 of 2"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ExactModal, RefusesDegreeOutOfRange) {
   ExactModalOptions opt;
   opt.degree = 4;
