@@ -1047,7 +1047,7 @@ int RunScenarioReport(const std::string& out_dir, bool quick, bool quiet, const 
   VariantBatch runs(out, quiet);
   const nlohmann::json w = Window(base, quick ? 0.6 : 1.2);
   if (quick) {
-    runs.Add("main", "entry window, 0.6 s (quick)", Window(base, 0.6), out / "main");
+    runs.Add("main", "entry window, 0.6 s (quick)", w, out / "main");
   } else {
     runs.Add("main", "the scenario file", base, out / "main");
     nlohmann::json h = base;

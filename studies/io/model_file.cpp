@@ -200,15 +200,15 @@ structure::Model ReadModelFile(const std::string& file) {
                         static_cast<double>(Limits().max_model_dofs), "--max-model-dofs");
   }
   std::set<int> node_ids, material_ids, section_ids;
-  std::map<int, Eigen::Vector3d> xyz;  // node id -> position, for the element checks below
-  std::unordered_map<int, int> node_index;  // node id -> its index in m.nodes (rail lines')
+  std::unordered_map<int, int> node_index;  // node id -> its index in m.nodes
+  // a defined node's position, for the element checks below
+  const auto xyz = [&](int id) -> const Eigen::Vector3d& { return m.nodes[node_index.at(id)].x_m; };
   for (auto& o : top.ObjectArray("nodes", true)) {
     const int id = Id(o);
     const Eigen::Vector3d x = Vec3(o, "xyz_m");
     o.Finish();
     Unique(o, node_ids, id, "/nodes");
     m.AddNode(id, x[0], x[1], x[2]);
-    xyz[id] = x;
     node_index[id] = static_cast<int>(m.nodes.size()) - 1;
   }
   // a node an element names must be in /nodes: refused here with the element's JSON path
@@ -260,7 +260,7 @@ structure::Model ReadModelFile(const std::string& file) {
     has(o, "material", t.material, material_ids, "/materials");
     has(o, "section", t.section, section_ids, "/sections");
     double length = 0.0;
-    AtEntry(o, [&] { st::TrussAxis(t.id, xyz.at(t.node_i), xyz.at(t.node_j), length); });
+    AtEntry(o, [&] { st::TrussAxis(t.id, xyz(t.node_i), xyz(t.node_j), length); });
     m.trusses.push_back(t);
   }
   for (auto& o : top.ObjectArray("beams", false)) {
@@ -272,7 +272,7 @@ structure::Model ReadModelFile(const std::string& file) {
     has(o, "material", b.material, material_ids, "/materials");
     has(o, "section", b.section, section_ids, "/sections");
     AtEntry(o, [&] {
-      st::BeamAxes(b.id, xyz.at(b.node_i), xyz.at(b.node_j), b.reference);
+      st::BeamAxes(b.id, xyz(b.node_i), xyz(b.node_j), b.reference);
       st::ShearModulus(material(b.material));
     });
     m.beams.push_back(b);
@@ -310,7 +310,7 @@ structure::Model ReadModelFile(const std::string& file) {
     o.Finish();
     Unique(o, node_spring_ids, sp.id, "/node_springs");
     defined(o, "nodes", std::vector<int>{sp.node_i, sp.node_j});
-    AtEntry(o, [&] { st::CheckNodeSpring(sp, xyz.at(sp.node_i), xyz.at(sp.node_j)); });
+    AtEntry(o, [&] { st::CheckNodeSpring(sp, xyz(sp.node_i), xyz(sp.node_j)); });
     m.node_springs.push_back(sp);
   }
   for (auto& o : top.ObjectArray("nonlinear_springs", false)) {
@@ -332,7 +332,7 @@ structure::Model ReadModelFile(const std::string& file) {
     AtEntry(o, [&] {
       const st::Material& mat = material(e.material);
       std::array<Eigen::Vector3d, 4> x;
-      for (int k = 0; k < 4; ++k) x[k] = xyz.at(e.nodes[k]);
+      for (int k = 0; k < 4; ++k) x[k] = xyz(e.nodes[k]);
       st::ShellMatrices(e.id, x, {mat.youngs_modulus_Pa, st::PoissonRatio(mat, "shell", e.id),
                                   mat.density_kg_per_m3, e.thickness_m}, m.mass_kind);
     });
@@ -350,7 +350,7 @@ structure::Model ReadModelFile(const std::string& file) {
     AtEntry(o, [&] {
       const st::Material& mat = material(e.material);
       std::array<Eigen::Vector3d, 8> x;
-      for (int k = 0; k < 8; ++k) x[k] = xyz.at(e.nodes[k]);
+      for (int k = 0; k < 8; ++k) x[k] = xyz(e.nodes[k]);
       st::SolidMatrices(e.id, x, {mat.youngs_modulus_Pa, st::PoissonRatio(mat, "solid", e.id),
                                   mat.density_kg_per_m3}, m.mass_kind);
     });
