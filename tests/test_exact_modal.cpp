@@ -346,19 +346,24 @@ TEST(ExactModal, TinyStepsStayOnTheClosedFormWithGravity) {
 
 // ---- failures ----
 
+// the InputError a default ExactModal's Initialize throws on sys with step h ("" if none)
+std::string InitializeRefusal(const SecondOrderSystem& sys, double h) {
+  ExactModal ex;
+  State s = MakeState(sys.size(), 0.0, h);
+  try {
+    ex.Initialize(sys, s);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(ExactModal, RefusesANonModalSystem) {
   SparseMatrix m(1, 1), c(1, 1), k(1, 1);
   m.insert(0, 0) = 2.0;
   k.insert(0, 0) = 1.0;
-  const SecondOrderSystem sys(m, c, k);
-  ExactModal ex;
-  State s = MakeState(1, 0.0, 0.01);
-  try {
-    ex.Initialize(sys, s);
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("modal system"), std::string::npos) << e.what();
-  }
+  const std::string why = InitializeRefusal(SecondOrderSystem(m, c, k), 0.01);
+  EXPECT_NE(why.find("modal system"), std::string::npos) << why;
 }
 
 // a step no modal transfer can cross (omega h = 1e60, beyond its 200 halvings) is refused
@@ -367,15 +372,8 @@ TEST(ExactModal, RefusesAStepTooLongForAModeNamingIt) {
   Vector w2(2);
   w2 << 1.0, 1e120;  // omega = 1 and 1e60 rad/s
   SparseMatrix c(2, 2);
-  const SecondOrderSystem sys = SecondOrderSystem::Modal(w2, c);
-  ExactModal ex;
-  State s = MakeState(2, 0.0, 1.0);
-  try {
-    ex.Initialize(sys, s);
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("too long for mode 2 of 2"), std::string::npos) << e.what();
-  }
+  const std::string why = InitializeRefusal(SecondOrderSystem::Modal(w2, c), 1.0);
+  EXPECT_NE(why.find("too long for mode 2 of 2"), std::string::npos) << why;
 }
 
 TEST(ExactModal, RefusesDegreeOutOfRange) {
